@@ -1,0 +1,126 @@
+"""A minimal pybullet world: its own physics client, a physics and a controller rate, a clock.
+
+Subclasses (``SoccerWorld``, the arm world, ...) load their bodies in ``__init__`` and call
+``mark_baseline()`` once everything is built. An episode reset calls ``restore_baseline()``
+first, which puts every body, joint and contact cache back to that snapshot, so that an
+episode's outcome depends only on its parameters and rng, never on earlier episodes run in the
+same world (``deterministicOverlappingPairs`` makes the broadphase order reproducible too).
+
+Only ``hri_pipeline.sim`` imports pybullet.
+"""
+
+from __future__ import annotations
+
+from typing import Callable, Sequence
+
+import pybullet as p
+import pybullet_data
+from pybullet_utils.bullet_client import BulletClient
+
+SubstepCallback = Callable[[int], None]
+
+
+class SimWorld:
+    """Owns one pybullet client, steps physics at ``physics_hz`` and control at ``control_hz``."""
+
+    def __init__(
+        self,
+        physics_hz: float = 120.0,
+        control_hz: float = 20.0,
+        gravity_mps2: float = 9.81,
+        gui: bool = False,
+    ) -> None:
+        substeps = physics_hz / control_hz
+        if physics_hz <= 0 or control_hz <= 0 or abs(substeps - round(substeps)) > 1e-9:
+            raise ValueError(
+                f"physics_hz ({physics_hz}) must be a positive multiple of control_hz ({control_hz})"
+            )
+        self.physics_hz = float(physics_hz)
+        self.control_hz = float(control_hz)
+        self.substeps_per_control = int(round(substeps))
+        self.client = BulletClient(connection_mode=p.GUI if gui else p.DIRECT)
+        self.client.setAdditionalSearchPath(pybullet_data.getDataPath())
+        self.client.setPhysicsEngineParameter(
+            fixedTimeStep=self.dt_physics_s, deterministicOverlappingPairs=1
+        )
+        self.client.setGravity(0.0, 0.0, -gravity_mps2)
+        self.time_s = 0.0
+        self._baseline_state: int | None = None
+        self._closed = False
+
+    # -- rates and clock -------------------------------------------------------------------
+    @property
+    def dt_physics_s(self) -> float:
+        return 1.0 / self.physics_hz
+
+    @property
+    def dt_control_s(self) -> float:
+        return 1.0 / self.control_hz
+
+    def reset_clock(self) -> None:
+        self.time_s = 0.0
+
+    # -- stepping --------------------------------------------------------------------------
+    def step_physics(self) -> None:
+        """Advance physics by one substep and the clock by ``dt_physics_s``."""
+        self.client.stepSimulation()
+        self.time_s += self.dt_physics_s
+
+    def step_control(self, per_substep: SubstepCallback | None = None) -> None:
+        """Advance one control period; ``per_substep(i)`` runs before each physics substep ``i``
+        (e.g. to drive a base with ``resetBaseVelocity``, or to query contacts)."""
+        for i in range(self.substeps_per_control):
+            if per_substep is not None:
+                per_substep(i)
+            self.step_physics()
+
+    # -- state -----------------------------------------------------------------------------
+    def mark_baseline(self) -> None:
+        """Snapshot the freshly built world; ``restore_baseline`` returns to it."""
+        if self._baseline_state is not None:
+            self.client.removeState(self._baseline_state)
+        self._baseline_state = self.client.saveState()
+
+    def restore_baseline(self) -> None:
+        """Return all bodies, joints and contact caches to the baseline and zero the clock."""
+        if self._baseline_state is None:
+            raise RuntimeError("mark_baseline() was never called")
+        self.client.restoreState(stateId=self._baseline_state)
+        self.reset_clock()
+
+    def set_body_pose(
+        self,
+        body: int,
+        position: Sequence[float],
+        orientation_xyzw: Sequence[float] = (0.0, 0.0, 0.0, 1.0),
+        linear_velocity: Sequence[float] = (0.0, 0.0, 0.0),
+        angular_velocity: Sequence[float] = (0.0, 0.0, 0.0),
+    ) -> None:
+        """Place a body's base and set its base velocity explicitly."""
+        self.client.resetBasePositionAndOrientation(body, position, orientation_xyzw)
+        self.client.resetBaseVelocity(body, linear_velocity, angular_velocity)
+
+    def in_contact(self, body_a: int, body_b: int) -> bool:
+        """Whether the two bodies have a contact point after the last physics step."""
+        return len(self.client.getContactPoints(bodyA=body_a, bodyB=body_b)) > 0
+
+    # -- lifetime --------------------------------------------------------------------------
+    def close(self) -> None:
+        if not self._closed:
+            self._closed = True
+            try:
+                self.client.disconnect()
+            except p.error:
+                pass
+
+    def __enter__(self) -> "SimWorld":
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def __del__(self) -> None:
+        try:
+            self.close()
+        except Exception:
+            pass
