@@ -1,1 +1,7 @@
-"""features package."""
+"""Feature spaces (task context + parameters -> features); no other hri_pipeline imports."""
+
+from hri_pipeline.features.base import FeatureSpace, RawFeatures, wrap_angle
+from hri_pipeline.features.joint import JointFeatures
+from hri_pipeline.features.pose import PoseFeatures
+
+__all__ = ["FeatureSpace", "JointFeatures", "PoseFeatures", "RawFeatures", "wrap_angle"]

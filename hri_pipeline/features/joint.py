@@ -1,0 +1,34 @@
+"""Joint-space features for reaching: per joint the distance to go and the velocities
+expressed along the direction of motion, so that the learner sees "moving towards the goal"
+the same way for both directions.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from hri_pipeline.features.base import Columns, gather
+
+
+class JointFeatures:
+    """For each joint i: ``dq{i}`` = |q_g - q|, ``qd{i}`` and ``qd{i}_g`` signed along the motion."""
+
+    def __init__(self, n_joints: int = 2) -> None:
+        if n_joints < 1:
+            raise ValueError(f"n_joints must be >= 1, got {n_joints}")
+        self.n_joints = n_joints
+        joints = range(1, n_joints + 1)
+        self.required_parameters = tuple(
+            f"{kind}{i}{suffix}" for suffix in ("", "_g") for kind in ("q", "qd") for i in joints
+        )
+        self.names = tuple(
+            name for i in joints for name in (f"dq{i}", f"qd{i}", f"qd{i}_g")
+        )
+
+    def transform(self, columns: Columns) -> np.ndarray:
+        out = []
+        for i in range(1, self.n_joints + 1):
+            q, qd, q_g, qd_g = gather(columns, (f"q{i}", f"qd{i}", f"q{i}_g", f"qd{i}_g"), "joint")
+            direction = np.where(q_g - q < 0.0, -1.0, 1.0)
+            out += [np.abs(q_g - q), qd * direction, qd_g * direction]
+        return np.column_stack(out)

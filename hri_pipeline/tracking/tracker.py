@@ -1,0 +1,160 @@
+"""MLflow tracking: runs, metrics, tables, figures, datasets and registered models.
+
+This is the only module that imports mlflow. Everything here takes plain Python values.
+Reuse works through tags: a dataset or model logged with a content key can be found again by
+that key, so a second identical run loads instead of collecting or training.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any, Iterator, Mapping
+
+import logging
+import warnings
+
+import mlflow
+import pandas as pd
+from mlflow.tracking import MlflowClient
+
+DATASET_KEY_TAG = "hri.dataset_key"
+MODEL_KEY_TAG = "hri.model_key"
+ENV_TRACKING_URI = "MLFLOW_TRACKING_URI"
+
+logging.getLogger("mlflow").setLevel(logging.ERROR)
+warnings.filterwarnings("ignore", module="mlflow")
+os.environ.setdefault("MLFLOW_ENABLE_ARTIFACTS_PROGRESS_BAR", "false")
+
+
+def resolve_tracking_uri(configured: str) -> str:
+    """``MLFLOW_TRACKING_URI`` wins over the configured URI; never leave it unset."""
+    return os.environ.get(ENV_TRACKING_URI) or configured
+
+
+class Tracker:
+    """A thin, explicit wrapper around one MLflow tracking URI and experiment."""
+
+    def __init__(self, tracking_uri: str, experiment: str, artifact_root: str = "mlartifacts") -> None:
+        self.tracking_uri = resolve_tracking_uri(tracking_uri)
+        mlflow.set_tracking_uri(self.tracking_uri)
+        self.client = MlflowClient(self.tracking_uri)
+        if self.client.get_experiment_by_name(experiment) is None:
+            # An explicit artifact root keeps artifacts out of ./mlruns, which MLflow would
+            # otherwise mistake for a legacy file store.
+            location = Path(artifact_root).resolve().as_uri()
+            self.client.create_experiment(experiment, artifact_location=location)
+        mlflow.set_experiment(experiment)
+        self.experiment = experiment
+
+    # ---------------------------------------------------------------- runs
+    @contextmanager
+    def run(self, name: str, tags: Mapping[str, str] | None = None, nested: bool = False) -> Iterator[str]:
+        """Start a (possibly nested) run; yields its id. A failure marks the run FAILED."""
+        with mlflow.start_run(run_name=name, nested=nested, tags=dict(tags or {})) as active:
+            yield active.info.run_id
+
+    def log_params(self, params: Mapping[str, Any]) -> None:
+        """Log flattened parameters (values longer than MLflow's limit are truncated)."""
+        clean = {k: str(v)[:6000] for k, v in params.items()}
+        items = list(clean.items())
+        for start in range(0, len(items), 100):
+            mlflow.log_params(dict(items[start : start + 100]))
+
+    def log_metrics(self, metrics: Mapping[str, float], step: int | None = None) -> None:
+        mlflow.log_metrics({k: float(v) for k, v in metrics.items()}, step=step)
+
+    def set_tags(self, tags: Mapping[str, str]) -> None:
+        mlflow.set_tags(dict(tags))
+
+    def log_text(self, text: str, artifact_file: str) -> None:
+        mlflow.log_text(text, artifact_file)
+
+    def log_dict(self, data: Mapping[str, Any], artifact_file: str) -> None:
+        mlflow.log_dict(dict(data), artifact_file)
+
+    def log_table(self, table: pd.DataFrame, artifact_file: str) -> None:
+        """Log a table as CSV (readable anywhere) and as MLflow's JSON table (shown in the UI)."""
+        mlflow.log_text(table.to_csv(index=False), artifact_file)
+        mlflow.log_table(table, artifact_file.rsplit(".", 1)[0] + ".json")
+
+    def log_figure(self, figure: Any, artifact_file: str) -> None:
+        mlflow.log_figure(figure, artifact_file)
+
+    # ------------------------------------------------------------ datasets
+    def log_dataset(self, frame: pd.DataFrame, name: str, key: str, context: str, target: str | None = None) -> None:
+        """Log ``frame`` as a Parquet artifact and as an MLflow input dataset tagged with ``key``."""
+        with tempfile.TemporaryDirectory() as tmp:
+            path = Path(tmp) / f"{name}.parquet"
+            frame.to_parquet(path, index=False)
+            mlflow.log_artifact(str(path), artifact_path="datasets")
+        source = f"{mlflow.get_artifact_uri('datasets')}/{name}.parquet"
+        dataset = mlflow.data.from_pandas(frame, source=source, name=name, targets=target)
+        mlflow.log_input(dataset, context=context, tags={DATASET_KEY_TAG: key})
+        mlflow.set_tag(f"{DATASET_KEY_TAG}.{name}", key)
+
+    def find_dataset(self, name: str, key: str) -> pd.DataFrame | None:
+        """The newest tracked dataset ``name`` logged with ``key``, or ``None``."""
+        runs = self.client.search_runs(
+            [self._experiment_id()],
+            filter_string=f"tags.`{DATASET_KEY_TAG}.{name}` = '{key}' and attributes.status = 'FINISHED'",
+            order_by=["attributes.start_time DESC"],
+            max_results=1,
+        )
+        if not runs:
+            return None
+        with tempfile.TemporaryDirectory() as tmp:
+            local = self.client.download_artifacts(runs[0].info.run_id, f"datasets/{name}.parquet", tmp)
+            return pd.read_parquet(local)
+
+    # -------------------------------------------------------------- models
+    def log_model(
+        self,
+        model: Any,
+        registered_name: str,
+        key: str,
+        feature_names: list[str],
+        rules_text: str,
+        metadata: Mapping[str, Any] | None = None,
+    ) -> str:
+        """Log and register a fitted scikit-learn-compatible model; returns the version."""
+        import mlflow.sklearn  # imported lazily: it is slow to import
+
+        info = mlflow.sklearn.log_model(
+            model,
+            name="model",
+            registered_model_name=registered_name,
+            pip_requirements=["scikit-learn", "numpy"],
+            serialization_format="cloudpickle",
+            metadata={"feature_names": feature_names, **dict(metadata or {})},
+        )
+        mlflow.log_text(rules_text, "model_rules.txt")
+        mlflow.log_dict({"feature_names": feature_names}, "feature_names.json")
+        version = str(info.registered_model_version)
+        self.client.set_model_version_tag(registered_name, version, MODEL_KEY_TAG, key)
+        self.client.set_model_version_tag(registered_name, version, "feature_names", json.dumps(feature_names))
+        mlflow.set_tag(MODEL_KEY_TAG, key)
+        return version
+
+    def find_model(self, registered_name: str, key: str) -> tuple[Any, str] | None:
+        """Load the newest registered version of ``registered_name`` tagged with ``key``."""
+        import mlflow.sklearn
+
+        try:
+            versions = self.client.search_model_versions(
+                f"name = '{registered_name}' and tags.`{MODEL_KEY_TAG}` = '{key}'"
+            )
+        except mlflow.exceptions.MlflowException:
+            return None
+        if not versions:
+            return None
+        newest = max(versions, key=lambda v: int(v.version))
+        return mlflow.sklearn.load_model(f"models:/{registered_name}/{newest.version}"), str(newest.version)
+
+    def _experiment_id(self) -> str:
+        experiment = self.client.get_experiment_by_name(self.experiment)
+        assert experiment is not None, f"experiment {self.experiment!r} vanished"
+        return experiment.experiment_id
