@@ -139,8 +139,9 @@ class Tracker:
         mlflow.set_tag(MODEL_KEY_TAG, key)
         return version
 
-    def find_model(self, registered_name: str, key: str) -> tuple[Any, str] | None:
-        """Load the newest registered version of ``registered_name`` tagged with ``key``."""
+    def find_model(self, registered_name: str, key: str) -> tuple[Any, str, dict[str, float]] | None:
+        """Load the newest registered version of ``registered_name`` tagged with ``key``,
+        with the metrics of the run that trained it."""
         import mlflow.sklearn
 
         try:
@@ -152,7 +153,9 @@ class Tracker:
         if not versions:
             return None
         newest = max(versions, key=lambda v: int(v.version))
-        return mlflow.sklearn.load_model(f"models:/{registered_name}/{newest.version}"), str(newest.version)
+        model = mlflow.sklearn.load_model(f"models:/{registered_name}/{newest.version}")
+        metrics = dict(self.client.get_run(newest.run_id).data.metrics) if newest.run_id else {}
+        return model, str(newest.version), metrics
 
     def _experiment_id(self) -> str:
         experiment = self.client.get_experiment_by_name(self.experiment)

@@ -1,0 +1,24 @@
+# dribbleBall: move with the ball at the bar from one ball position to another.
+defaults:
+  - /features@features: pose
+  - _self_
+
+name: dribble_ball
+skill:
+  _target_: hri_pipeline.skills.dribble_ball.DribbleBall
+  timeout_s: 40.0
+n_train: 750            # paper Table I (Pioneer, simulated): 750 episodes
+sampler:
+  x: {low: -4.0, high: 4.0}
+  y: {low: -2.2, high: 2.2}
+  phi: {low: -3.14159, high: 3.14159}
+  v: {low: 0.0, high: 0.3}
+  x_g: {like: x}
+  y_g: {like: y}
+  phi_g: {like: phi}
+  v_g: {value: 0.0}
+plot:
+  vary: angle_to
+  low: -3.14159
+  high: 3.14159
+  fixed: {dist: 3.0, angle_at: 0.0, v: 0.0, v_g: 0.0}

@@ -1,0 +1,24 @@
+# goToPose: drive from a start pose (x, y, phi, speed v) to a goal pose with speed v_g.
+defaults:
+  - /features@features: pose
+  - _self_
+
+name: goto_pose
+skill:
+  _target_: hri_pipeline.skills.goto_pose.GotoPose
+  timeout_s: 30.0
+n_train: 750            # paper Table I (Pioneer, simulated): 750 episodes
+sampler:                # random task contexts on the field (metres, radians, m/s)
+  x: {low: -4.5, high: 4.5}
+  y: {low: -2.5, high: 2.5}
+  phi: {low: -3.14159, high: 3.14159}
+  v: {low: 0.0, high: 0.5}
+  x_g: {like: x}
+  y_g: {like: y}
+  phi_g: {like: phi}
+  v_g: {low: 0.0, high: 0.3}
+plot:                   # paper Fig. 5: predicted time over angle_at in a fixed situation
+  vary: angle_at
+  low: -3.14159
+  high: 3.14159
+  fixed: {dist: 1.5, angle_to: 0.0, v: 0.0, v_g: 0.0}

@@ -1,0 +1,27 @@
+# hri_pipeline: compose a robot, its actions (skill + sampler + feature space), a learner,
+# an optimizer, a planner and a scenario. See README.md for the commands.
+defaults:
+  - robot: pioneer
+  - scenario: action_models
+  - learner: model_tree
+  - classifier: decision_tree
+  - optimizer: genetic
+  - planner: pyperplan
+  - tracking: mlflow
+  - _self_
+
+seed: 0                 # one seed for everything: same seed -> same datasets, models, results
+workers: 2              # parallel simulation processes (results do not depend on it)
+stages: null            # null: the scenario's own stages; e.g. stages=[collect,train]
+show_progress: true     # progress bars (episodes done, rate, time left) on stderr
+data_dir: data          # local chunk cache for resumable collection
+collection:
+  chunk_size: 25        # episodes per resumable chunk
+  until_stable: false   # paper's criterion: grow the training set until the test MAE stabilises
+  batch_episodes: 100   # with until_stable: episodes added per round
+  tolerance: 0.03       # with until_stable: relative MAE change counted as stable
+  patience: 2           # with until_stable: stable rounds needed
+
+hydra:
+  job:
+    chdir: false

@@ -1,0 +1,8 @@
+# M5'-style model tree: linear models in the leaves, pruning and smoothing (the paper's learner).
+_target_: hri_pipeline.models.model_tree.M5ModelTree
+min_samples_split: 8
+min_samples_leaf: 4
+min_sd_fraction: 0.05
+pruning: true
+smoothing: true
+smoothing_k: 15.0

@@ -1,0 +1,2 @@
+# Exhaustive grid (low dimensions only).
+_target_: hri_pipeline.optimization.grid.GridOptimizer

@@ -1,0 +1,23 @@
+# Pioneer I soccer robot (simulated, AGILO RoboCuppers): differential drive, concave bar.
+# Noise stands in for the real robot's variability: this is a simulated proxy.
+defaults:
+  - /action@actions.goto_pose: goto_pose
+  - /action@actions.dribble_ball: dribble_ball
+  - _self_
+
+name: pioneer
+world:
+  _target_: hri_pipeline.sim.soccer.SoccerWorld
+  v_max_mps: 1.0
+  a_max_mps2: 1.0
+  omega_max_radps: 2.0
+  alpha_max_radps2: 6.0
+  field_length_m: 10.0
+  field_width_m: 6.0
+  robot_radius_m: 0.25
+  ball_radius_m: 0.11
+  ball_mass_kg: 0.45
+  physics_hz: 120.0
+  control_hz: 20.0
+  noise:
+    enabled: true

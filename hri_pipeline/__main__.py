@@ -1,0 +1,21 @@
+"""``python -m hri_pipeline``: a thin Hydra shell around the pipeline runner."""
+
+from __future__ import annotations
+
+import sys
+
+import hydra
+from omegaconf import DictConfig
+
+
+@hydra.main(config_path="../conf", config_name="config", version_base="1.3")
+def main(cfg: DictConfig) -> None:
+    from hri_pipeline.pipeline.runner import main as run_pipeline
+
+    code = run_pipeline(cfg)
+    if code:
+        sys.exit(code)
+
+
+if __name__ == "__main__":
+    main()

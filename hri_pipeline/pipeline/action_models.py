@@ -1,0 +1,163 @@
+"""Make sure the action models a scenario needs exist: reuse tracked ones, else collect and train.
+
+A duration model is identified by a content key over everything that determines it (the
+dataset's collection spec, sizes, feature space and learner). A second identical run finds the
+registered model version with that key and loads it; a run with a new learner but the same data
+reuses the tracked dataset and only trains.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import time
+from dataclasses import dataclass
+from typing import Any, Mapping
+
+import numpy as np
+import pandas as pd
+from hydra.utils import instantiate
+
+from hri_pipeline.models import rules_text
+from hri_pipeline.pipeline import plots
+from hri_pipeline.pipeline.collection import collect
+from hri_pipeline.pipeline.context import ActionSpec, RunContext
+from hri_pipeline.pipeline.training import (
+    DurationScore,
+    curve_sizes,
+    fit_duration_model,
+    has_stabilised,
+    learning_curve,
+    score_duration_model,
+    successful,
+)
+
+
+@dataclass(frozen=True)
+class TrainedModel:
+    """A fitted duration model with its feature space and the figures of Table I."""
+
+    action: str
+    model: Any
+    features: Any
+    registered_name: str
+    version: str
+    metrics: Mapping[str, float]
+    reused: bool
+
+    def predict(self, columns: Mapping[str, np.ndarray]) -> np.ndarray:
+        """Predicted duration for parameter columns (vectorised)."""
+        X = pd.DataFrame(self.features.transform(columns), columns=list(self.features.names))
+        return np.asarray(self.model.predict(X), dtype=float)
+
+
+def _hash(payload: Mapping[str, Any]) -> str:
+    return hashlib.sha256(json.dumps(payload, sort_keys=True, default=str).encode()).hexdigest()[:16]
+
+
+def model_key(ctx: RunContext, spec: ActionSpec) -> str:
+    return _hash(
+        {
+            "dataset": spec.collection.key(),
+            "n_train": spec.n_train,
+            "features": spec.features,
+            "learner": ctx.learner,
+            "until_stable": ctx.collection.until_stable and vars(ctx.collection),
+        }
+    )
+
+
+def registered_name(ctx: RunContext, action: str, kind: str = "duration") -> str:
+    return f"{ctx.robot}-{action}-{kind}"
+
+
+def obtain_dataset(ctx: RunContext, spec: ActionSpec, split: str, n_episodes: int) -> tuple[pd.DataFrame, bool]:
+    """The first ``n_episodes`` of ``split``: from MLflow when tracked, else collected and logged."""
+    name = f"{spec.name}_{split}"
+    key = _hash({"collection": spec.collection.key(), "split": split, "n": n_episodes})
+    tracked = ctx.tracker.find_dataset(name, key)
+    if tracked is not None:
+        ctx.tracker.log_dataset(tracked, name, key, context="training" if split == "train" else split, target="duration_s")
+        return tracked, True
+    frame = collect(spec.collection, split, n_episodes, ctx.data_dir, ctx.workers, ctx.show_progress)
+    ctx.tracker.log_dataset(frame, name, key, context="training" if split == "train" else split, target="duration_s")
+    return frame, False
+
+
+def _grow_until_stable(ctx: RunContext, spec: ActionSpec, learner: Any, features: Any, test: pd.DataFrame) -> tuple[pd.DataFrame, list[DurationScore]]:
+    """The paper's protocol: add episodes until the test error stabilises (or n_train is reached)."""
+    settings = ctx.collection
+    scores: list[DurationScore] = []
+    n = min(settings.batch_episodes, spec.n_train)
+    while True:
+        train = collect(spec.collection, "train", n, ctx.data_dir, ctx.workers, ctx.show_progress)
+        scores.append(score_duration_model(fit_duration_model(learner, features, train), features, test, n))
+        if n >= spec.n_train or has_stabilised([s.mae_s for s in scores], settings.tolerance, settings.patience):
+            return train, scores
+        n = min(n + settings.batch_episodes, spec.n_train)
+
+
+def ensure_duration_model(ctx: RunContext, spec: ActionSpec) -> TrainedModel:
+    """Load the tracked duration model for ``spec``, or collect, train, log and register it."""
+    features = instantiate(dict(spec.features), _convert_="all")
+    name = registered_name(ctx, spec.name)
+    key = model_key(ctx, spec)
+    found = ctx.tracker.find_model(name, key)
+    if found is not None:
+        model, version, metrics = found
+        return TrainedModel(spec.name, model, features, name, version, metrics, reused=True)
+
+    learner = instantiate(dict(ctx.learner), _convert_="all")
+    with ctx.tracker.run(f"{ctx.robot}.{spec.name} duration model", nested=True, tags={"action": spec.name, "robot": ctx.robot}):
+        ctx.tracker.log_params({"action": spec.name, "n_train": spec.n_train, "features": spec.features, "learner": ctx.learner})
+        test, _ = obtain_dataset(ctx, spec, "test", spec.n_test)
+        if ctx.collection.until_stable:
+            train, stable_scores = _grow_until_stable(ctx, spec, learner, features, test)
+            ctx.tracker.log_dataset(train, f"{spec.name}_train", key, context="training", target="duration_s")
+            for s in stable_scores:
+                ctx.tracker.log_metrics({"collect/stability_mae_s": s.mae_s}, step=s.n_train)
+        else:
+            train, _ = obtain_dataset(ctx, spec, "train", spec.n_train)
+
+        started = time.perf_counter()
+        model = fit_duration_model(learner, features, train)
+        fit_time_s = time.perf_counter() - started
+        score = score_duration_model(model, features, test, len(train))
+        curve = learning_curve(learner, features, train, test, curve_sizes(len(train)))
+        metrics = {
+            "collect/n_train": len(train),
+            "collect/n_test": len(test),
+            "collect/success_rate": float(train["success"].mean()),
+            "collect/sim_time_s": float(train["duration_s"].sum()),
+            "train/mean_duration_s": float(successful(train)["duration_s"].mean()),
+            "train/test_mean_duration_s": score.mean_duration_s,
+            "train/mae_s": score.mae_s,
+            "train/relative_mae": score.relative_mae,
+            "train/fit_time_s": fit_time_s,
+        }
+        ctx.tracker.log_metrics(metrics)
+        for point in curve:
+            ctx.tracker.log_metrics({"train/curve_mae_s": point.mae_s, "train/curve_relative_mae": point.relative_mae}, step=point.n_train)
+        _log_model_figures(ctx, spec, model, features, test, curve, score)
+        version = ctx.tracker.log_model(
+            model, name, key, list(features.names), rules_text(model, list(features.names)), metadata={"action": spec.name}
+        )
+    return TrainedModel(spec.name, model, features, name, version, metrics, reused=False)
+
+
+def _log_model_figures(ctx: RunContext, spec: ActionSpec, model: Any, features: Any, test: pd.DataFrame, curve: list[DurationScore], score: DurationScore) -> None:
+    names = list(features.names)
+    figure = plots.learning_curve_plot([c.n_train for c in curve], [c.mae_s for c in curve], score.mean_duration_s, f"{ctx.robot} {spec.name}: learning curve")
+    ctx.tracker.log_figure(figure, f"figures/{spec.name}_learning_curve.png")
+    plots.close(figure)
+    rows = successful(test)
+    observed = rows["duration_s"].to_numpy(float)
+    predicted = np.asarray(model.predict(pd.DataFrame(features.transform(rows), columns=names)), dtype=float)
+    figure = plots.predicted_vs_observed(observed, predicted, f"{spec.name}: test MAE {score.mae_s:.3f} s")
+    ctx.tracker.log_figure(figure, f"figures/{spec.name}_predicted_vs_observed.png")
+    plots.close(figure)
+    if spec.plot:
+        p = spec.plot
+        figure = plots.prediction_over_feature(model, names, p["vary"], float(p["low"]), float(p["high"]), dict(p.get("fixed", {})), f"{ctx.robot} {spec.name}")
+        ctx.tracker.log_figure(figure, f"figures/{spec.name}_prediction_over_{p['vary']}.png")
+        plots.close(figure)

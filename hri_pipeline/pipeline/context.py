@@ -1,0 +1,62 @@
+"""The plain values a run needs, read once from the config (below here nothing sees DictConfig)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Mapping
+
+from hri_pipeline.pipeline.collection import CollectionSpec
+from hri_pipeline.tracking import Tracker
+
+
+@dataclass(frozen=True)
+class ActionSpec:
+    """One action of a robot: how to run it, sample it, featurise it and how much data to use."""
+
+    name: str
+    collection: CollectionSpec
+    features: Mapping[str, Any]
+    n_train: int
+    plot: Mapping[str, Any] = field(default_factory=dict)
+    failure_model: bool = False
+
+    @property
+    def n_test(self) -> int:
+        """The paper's protocol: a separate test set of n/3 episodes."""
+        return max(1, math.ceil(self.n_train / 3))
+
+
+@dataclass(frozen=True)
+class CollectionSettings:
+    chunk_size: int = 25
+    until_stable: bool = False
+    batch_episodes: int = 100
+    tolerance: float = 0.03
+    patience: int = 2
+
+
+@dataclass
+class RunContext:
+    """Shared by all stages of one run."""
+
+    robot: str
+    scenario: str
+    seed: int
+    workers: int
+    data_dir: str
+    show_progress: bool
+    actions: Mapping[str, ActionSpec]
+    learner: Mapping[str, Any]
+    classifier: Mapping[str, Any]
+    optimizer: Mapping[str, Any]
+    planner: str
+    world: Mapping[str, Any]
+    scenario_settings: Mapping[str, Any]
+    collection: CollectionSettings
+    tracker: Tracker
+
+    def action(self, name: str) -> ActionSpec:
+        if name not in self.actions:
+            raise KeyError(f"robot {self.robot!r} has no action {name!r}; it has {sorted(self.actions)}")
+        return self.actions[name]

@@ -1,0 +1,52 @@
+"""The pipeline runner: check the config, build the context, run the scenario's stages."""
+
+from __future__ import annotations
+
+import importlib
+import sys
+from typing import Callable, Sequence
+
+from omegaconf import DictConfig
+
+from hri_pipeline.pipeline.config_checks import check_config
+from hri_pipeline.pipeline.context import RunContext
+from hri_pipeline.pipeline.context_builder import build_context, flatten
+from hri_pipeline.pipeline.errors import ConfigError, PipelineError
+
+SCENARIO_KINDS = {
+    "action_models": "hri_pipeline.pipeline.scenarios.action_models",
+}
+
+
+def scenario_handler(kind: str) -> Callable[[RunContext, Sequence[str]], None]:
+    if kind not in SCENARIO_KINDS:
+        raise ConfigError(f"scenario.kind={kind!r} is unknown; known kinds: {sorted(SCENARIO_KINDS)}")
+    return importlib.import_module(SCENARIO_KINDS[kind]).run
+
+
+def run(cfg: DictConfig) -> None:
+    """Run one composed configuration; raises PipelineError subclasses for user errors."""
+    check_config(cfg)
+    handler = scenario_handler(str(cfg.scenario.kind))
+    stages = list(cfg.stages if cfg.stages is not None else cfg.scenario.stages)
+    allowed = list(cfg.scenario.stages)
+    unknown = [s for s in stages if s not in allowed]
+    if unknown:
+        raise ConfigError(f"stages {unknown} are not stages of scenario {cfg.scenario.name!r}; it has {allowed}")
+    try:
+        ctx = build_context(cfg)
+    except (KeyError, ValueError, TypeError) as error:
+        raise ConfigError(f"invalid configuration: {error}") from error
+    with ctx.tracker.run(f"{ctx.robot}/{ctx.scenario}", tags={"robot": ctx.robot, "scenario": ctx.scenario}):
+        ctx.tracker.log_params(flatten(cfg))
+        handler(ctx, stages)
+
+
+def main(cfg: DictConfig) -> int:
+    """Exit code for the CLI: 0 on success, the error's code (named on stderr) otherwise."""
+    try:
+        run(cfg)
+    except PipelineError as error:
+        print(f"error: {error}", file=sys.stderr)
+        return error.exit_code
+    return 0

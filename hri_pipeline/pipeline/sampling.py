@@ -1,0 +1,73 @@
+"""Random task contexts: per-parameter distributions declared in config.
+
+A sampler spec maps each skill parameter to a distribution::
+
+    x: {low: -4.5, high: 4.5}        # uniform
+    v: {value: 0.0}                  # fixed
+    phi_g: {low: -3.1416, high: 3.1416}
+    x_g: {like: x}                   # same distribution as another parameter
+
+Episode ``i`` of split ``s`` draws its parameters and its execution noise from one generator
+seeded by ``(seed, split, i)``, so the dataset does not depend on how episodes are spread over
+worker processes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Mapping
+
+import numpy as np
+
+SPLITS = {"train": 0, "test": 1, "eval": 2}
+
+
+@dataclass(frozen=True)
+class Distribution:
+    """Uniform on [low, high]; ``low == high`` is a fixed value."""
+
+    name: str
+    low: float
+    high: float
+
+    def __post_init__(self) -> None:
+        if not (np.isfinite(self.low) and np.isfinite(self.high)):
+            raise ValueError(f"sampler.{self.name}: bounds must be finite, got [{self.low}, {self.high}]")
+        if self.low > self.high:
+            raise ValueError(f"sampler.{self.name}: inverted bounds low={self.low} > high={self.high}")
+
+
+def parse_sampler(spec: Mapping[str, Mapping[str, Any]], parameters: tuple[str, ...]) -> tuple[Distribution, ...]:
+    """Build one distribution per skill parameter, in the skill's parameter order."""
+    unknown = sorted(set(spec) - set(parameters))
+    if unknown:
+        raise KeyError(f"sampler names parameters the skill does not have: {unknown} (skill has {list(parameters)})")
+    missing = [p for p in parameters if p not in spec]
+    if missing:
+        raise KeyError(f"sampler has no distribution for parameters {missing}")
+
+    def resolve(name: str, seen: tuple[str, ...] = ()) -> Distribution:
+        entry = spec[name]
+        if "like" in entry:
+            other = str(entry["like"])
+            if other in seen or other not in spec:
+                raise KeyError(f"sampler.{name}.like refers to {other!r}, which is missing or circular")
+            base = resolve(other, seen + (name,))
+            return Distribution(name, base.low, base.high)
+        if "value" in entry:
+            return Distribution(name, float(entry["value"]), float(entry["value"]))
+        if "low" not in entry or "high" not in entry:
+            raise KeyError(f"sampler.{name} needs low/high, value or like; got {dict(entry)}")
+        return Distribution(name, float(entry["low"]), float(entry["high"]))
+
+    return tuple(resolve(p) for p in parameters)
+
+
+def episode_rng(seed: int, split: str, index: int) -> np.random.Generator:
+    """The generator for one episode: its parameters and its execution noise."""
+    return np.random.default_rng(np.random.SeedSequence([seed, SPLITS[split], index]))
+
+
+def sample_parameters(distributions: tuple[Distribution, ...], rng: np.random.Generator) -> dict[str, float]:
+    """One task context: a value per parameter."""
+    return {d.name: float(rng.uniform(d.low, d.high)) if d.high > d.low else d.low for d in distributions}

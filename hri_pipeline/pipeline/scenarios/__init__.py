@@ -1,0 +1,1 @@
+"""Scenario handlers: ``scenario.kind`` in a scenario file selects one of these."""

@@ -1,0 +1,69 @@
+"""Scenario ``action_models``: collect experience, train duration models, report Table I."""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+import pandas as pd
+
+from hri_pipeline.pipeline.action_models import TrainedModel, ensure_duration_model, obtain_dataset
+from hri_pipeline.pipeline.context import RunContext
+
+
+def _selected_actions(ctx: RunContext) -> list[str]:
+    names = ctx.scenario_settings.get("actions") or [n for n, a in ctx.actions.items() if not a.failure_model]
+    for name in names:
+        ctx.action(name)  # unknown action -> KeyError naming the robot's actions
+    return list(names)
+
+
+def _hours_minutes(seconds: float) -> str:
+    minutes = int(round(seconds / 60.0))
+    return f"{minutes // 60}:{minutes % 60:02d}"
+
+
+def table_one(ctx: RunContext, models: Sequence[TrainedModel]) -> pd.DataFrame:
+    """The paper's Table I rows for this robot, with the paper's figures beside ours."""
+    paper = ctx.scenario_settings.get("paper", {}).get(ctx.robot, {})
+    rows = []
+    for trained in models:
+        m = trained.metrics
+        reference = paper.get(trained.action, {})
+        rows.append(
+            {
+                "robot": ctx.robot,
+                "action": trained.action,
+                "n": int(m["collect/n_train"]),
+                "mean_duration_s": round(m["train/mean_duration_s"], 2),
+                "collection_time_h_mm": _hours_minutes(m["collect/sim_time_s"]),
+                "mae_s": round(m["train/mae_s"], 3),
+                "relative_mae_pct": round(100 * m["train/relative_mae"], 2),
+                "paper_n": reference.get("n"),
+                "paper_mae_s": reference.get("mae_s"),
+                "paper_relative_mae_pct": reference.get("relative_mae_pct"),
+                "model_version": trained.version,
+                "reused": trained.reused,
+            }
+        )
+    return pd.DataFrame(rows)
+
+
+def run(ctx: RunContext, stages: Sequence[str]) -> None:
+    actions = _selected_actions(ctx)
+    if "collect" in stages and "train" not in stages:
+        for name in actions:
+            spec = ctx.action(name)
+            obtain_dataset(ctx, spec, "train", spec.n_train)
+            obtain_dataset(ctx, spec, "test", spec.n_test)
+    if "train" in stages or "report" in stages:
+        models = [ensure_duration_model(ctx, ctx.action(name)) for name in actions]
+        for trained in models:
+            ctx.tracker.log_metrics(
+                {f"train/{trained.action}.mae_s": trained.metrics["train/mae_s"],
+                 f"train/{trained.action}.relative_mae": trained.metrics["train/relative_mae"]}
+            )
+        if "report" in stages:
+            table = table_one(ctx, models)
+            ctx.tracker.log_table(table, "tables/table_I.csv")
+            print(f"\nTable I ({ctx.robot}, simulated):")
+            print(table.to_string(index=False))

@@ -1,0 +1,68 @@
+import numpy as np
+import pytest
+
+from hri_pipeline.features import JointFeatures, PoseFeatures, RawFeatures, wrap_angle
+
+
+def columns(**values):
+    return {k: np.atleast_1d(np.asarray(v, dtype=float)) for k, v in values.items()}
+
+
+BASE = dict(x=0.0, y=0.0, phi=0.0, v=0.2, x_g=2.0, y_g=0.0, phi_g=0.0, v_g=0.1)
+
+
+def test_straight_ahead_goal_has_zero_angles():
+    out = PoseFeatures().transform(columns(**BASE))
+    np.testing.assert_allclose(out, [[2.0, 0.0, 0.0, 0.2, 0.1]], atol=1e-12)
+
+
+def test_angles_to_and_at_are_relative_to_the_bearing():
+    c = columns(**{**BASE, "x_g": 0.0, "y_g": 3.0, "phi": 0.0, "phi_g": np.pi})
+    dist, angle_to, angle_at, _, _ = PoseFeatures(mirror=False).transform(c)[0]
+    assert dist == pytest.approx(3.0)
+    assert angle_to == pytest.approx(np.pi / 2)  # goal is to the left
+    assert angle_at == pytest.approx(np.pi / 2)  # arrive heading -x after driving +y
+
+
+def test_mirror_maps_left_and_right_situations_to_the_same_features():
+    left = columns(**{**BASE, "y_g": 1.0, "phi_g": 0.4})
+    right = columns(**{**BASE, "y_g": -1.0, "phi_g": -0.4})
+    features = PoseFeatures(mirror=True)
+    np.testing.assert_allclose(features.transform(left), features.transform(right), atol=1e-12)
+    assert features.transform(left)[0, 1] >= 0
+
+
+def test_goal_offset_moves_target_back_along_goal_heading():
+    c = columns(**{**BASE, "x_g": 3.0, "phi_g": 0.0})
+    assert PoseFeatures(goal_offset_m=0.5).transform(c)[0, 0] == pytest.approx(2.5)
+
+
+def test_vectorised_over_rows():
+    rng = np.random.default_rng(0)
+    c = {k: rng.uniform(-3, 3, 1000) for k in BASE}
+    out = PoseFeatures().transform(c)
+    assert out.shape == (1000, 5)
+    assert np.all(np.abs(out[:, 1:3]) <= np.pi)
+
+
+def test_missing_parameter_is_named():
+    c = columns(**{k: v for k, v in BASE.items() if k != "phi_g"})
+    with pytest.raises(KeyError, match="phi_g"):
+        PoseFeatures().transform(c)
+
+
+def test_wrap_angle_range():
+    a = wrap_angle(np.array([3 * np.pi, -3 * np.pi, 0.1, 2 * np.pi + 0.1]))
+    np.testing.assert_allclose(a, [-np.pi, -np.pi, 0.1, 0.1], atol=1e-12)
+
+
+def test_joint_features_sign_velocities_along_motion():
+    c = columns(q1=0.0, q2=1.0, qd1=0.3, qd2=0.3, q1_g=1.0, q2_g=0.0, qd1_g=0.2, qd2_g=-0.2)
+    f = JointFeatures(2)
+    out = dict(zip(f.names, f.transform(c)[0]))
+    assert out == pytest.approx({"dq1": 1.0, "qd1": 0.3, "qd1_g": 0.2, "dq2": 1.0, "qd2": -0.3, "qd2_g": 0.2})
+
+
+def test_raw_features_pass_parameters_through():
+    out = RawFeatures(["x", "v"]).transform(columns(**BASE))
+    np.testing.assert_allclose(out, [[0.0, 0.2]])
