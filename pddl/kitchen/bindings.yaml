@@ -1,0 +1,44 @@
+# Binding spec of the kitchen domain; format: hri_pipeline/planning/bindings.py.
+# Locations are base poses (x, y in m, phi in rad, v in m/s); spots are points on a table
+# top (x, y, z in m). Belief fields: robot.{x,y,phi,v}; <table>.{x,y,z} (z: height of the
+# top); <cup>.{x,y,z}. The robot works at a table from its -y side, facing +y.
+defaults:
+  x: [-5, 5]
+  y: [-5, 5]
+  phi: [-pi, pi]
+  v: [0, 0.5]
+
+actions:
+  gotopose:
+    parameters:
+      ?from: {x: x, y: y, phi: phi, v: v}
+      ?to: {x: x_g, y: y_g, phi: phi_g, v: v_g}
+  pickup:
+    parameters:
+      ?l: &base {x: x, y: y, phi: phi}
+      ?s: &object {x: obj_x, y: obj_y, z: obj_z}
+  putdown:
+    parameters:
+      ?l: *base
+      ?s: *object
+
+bind:
+  robotat:                      # where the robot starts
+    ?l: {x: robot.x, y: robot.y, phi: robot.phi, v: robot.v}
+  at:                           # a spot a cup stands on initially is where the cup is
+    ?s: {x: "{c}.x", y: "{c}.y"}
+
+constrain:
+  near:                         # base pose in front of the table, stopped, roughly facing it
+    ?l:
+      x: ["{t}.x - 0.4", "{t}.x + 0.4"]
+      y: ["{t}.y - 1.0", "{t}.y - 0.6"]
+      phi: [0.5 * pi - 0.6, 0.5 * pi + 0.6]
+      v: [0, 0]
+  spoton:                       # a spot is on the table top
+    ?s:
+      x: ["{t}.x - 0.3", "{t}.x + 0.3"]
+      y: ["{t}.y - 0.25", "{t}.y + 0.1"]
+      z: ["{t}.z", "{t}.z"]
+
+ignore: [clear, holding, handempty]
