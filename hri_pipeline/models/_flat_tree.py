@@ -1,0 +1,109 @@
+"""A binary tree with a linear model per node, stored as flat numpy arrays.
+
+Node ``i`` is a leaf when ``left[i] == -1``. Rows go left when ``X[:, feature[i]] <=
+threshold[i]``. ``node_coef``/``node_intercept`` hold each node's own (unsmoothed) linear
+model; ``coef``/``intercept`` hold the model that predicts at each leaf (smoothed or not).
+Traversal is vectorised: all rows advance one level per step, leaves point to themselves.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+_CHUNK_ROWS = 1 << 16  # rows per traversal chunk (keeps the working set in cache)
+
+
+@dataclass(frozen=True, eq=False)
+class FlatTree:
+    """Flat arrays of a fitted model tree; node 0 is the root, parents precede children."""
+
+    feature: np.ndarray  # (n_nodes,) int, split feature (-1 at leaves)
+    threshold: np.ndarray  # (n_nodes,) float, split threshold (nan at leaves)
+    left: np.ndarray  # (n_nodes,) int, left child (-1 at leaves)
+    right: np.ndarray  # (n_nodes,) int, right child (-1 at leaves)
+    parent: np.ndarray  # (n_nodes,) int, parent (-1 at the root)
+    n_samples: np.ndarray  # (n_nodes,) int, training rows reaching the node
+    node_coef: np.ndarray  # (n_nodes, n_features) each node's own linear model
+    node_intercept: np.ndarray  # (n_nodes,)
+    coef: np.ndarray  # (n_nodes, n_features) prediction model (used at leaves)
+    intercept: np.ndarray  # (n_nodes,)
+
+    @property
+    def n_nodes(self) -> int:
+        return int(self.feature.shape[0])
+
+    @property
+    def is_leaf(self) -> np.ndarray:
+        return self.left < 0
+
+    def leaves(self) -> np.ndarray:
+        """Leaf node ids in depth-first (left before right) order."""
+        return np.flatnonzero(self.is_leaf)
+
+    def depths(self) -> np.ndarray:
+        """Depth of every node (root = 0)."""
+        depth = np.zeros(self.n_nodes, dtype=np.intp)
+        for i in range(1, self.n_nodes):  # parents precede children
+            depth[i] = depth[self.parent[i]] + 1
+        return depth
+
+    @property
+    def max_depth(self) -> int:
+        return int(self.depths().max())
+
+    def path(self, node: int) -> list[tuple[int, bool]]:
+        """``(ancestor, went_left)`` pairs from the root down to ``node``."""
+        steps: list[tuple[int, bool]] = []
+        while self.parent[node] >= 0:
+            up = int(self.parent[node])
+            steps.append((up, bool(self.left[up] == node)))
+            node = up
+        return steps[::-1]
+
+    def _traversal_arrays(self) -> tuple[np.ndarray, ...]:
+        """Arrays in which leaves send every row to themselves (threshold +inf, own id)."""
+        leaf = self.is_leaf
+        own = np.arange(self.n_nodes, dtype=np.intp)
+        feature = np.where(leaf, 0, self.feature).astype(np.intp)
+        threshold = np.where(leaf, np.inf, self.threshold)
+        left = np.where(leaf, own, self.left).astype(np.intp)
+        right = np.where(leaf, own, self.right).astype(np.intp)
+        return feature, threshold, left, right
+
+    def apply(self, X: np.ndarray) -> np.ndarray:
+        """Leaf id reached by each row of ``X`` (shape (n, n_features))."""
+        X = np.ascontiguousarray(X, dtype=np.float64)
+        out = np.empty(X.shape[0], dtype=np.intp)
+        arrays = self._traversal_arrays()
+        depth = self.max_depth
+        for start in range(0, X.shape[0], _CHUNK_ROWS):
+            out[start : start + _CHUNK_ROWS] = _descend(X[start : start + _CHUNK_ROWS], arrays, depth)
+        return out
+
+    def predict(self, X: np.ndarray) -> np.ndarray:
+        """Tree traversal plus one dot product with the reached leaf's model."""
+        X = np.ascontiguousarray(X, dtype=np.float64)
+        out = np.empty(X.shape[0], dtype=np.float64)
+        arrays = self._traversal_arrays()
+        depth = self.max_depth
+        for start in range(0, X.shape[0], _CHUNK_ROWS):
+            rows = X[start : start + _CHUNK_ROWS]
+            node = _descend(rows, arrays, depth)
+            out[start : start + _CHUNK_ROWS] = (
+                np.einsum("ij,ij->i", rows, self.coef[node]) + self.intercept[node]
+            )
+        return out
+
+
+def _descend(rows: np.ndarray, arrays: tuple[np.ndarray, ...], depth: int) -> np.ndarray:
+    """Move all ``rows`` (C-contiguous) down ``depth`` levels at once; return the leaf ids."""
+    feature, threshold, left, right = arrays
+    flat = rows.ravel()
+    offsets = np.arange(0, flat.shape[0], rows.shape[1], dtype=np.intp)
+    node = np.zeros(rows.shape[0], dtype=np.intp)
+    for _ in range(depth):
+        go_left = flat[offsets + feature[node]] <= threshold[node]
+        node = np.where(go_left, left[node], right[node])
+    return node
