@@ -1,0 +1,75 @@
+"""Every option of every config group composes; bad values fail before any work starts."""
+
+import subprocess
+import sys
+
+import pytest
+from hydra.utils import instantiate
+
+from hri_pipeline.pipeline.config_checks import check_config
+from hri_pipeline.pipeline.errors import ConfigError
+from tests.conftest import CONF, REPO, compose_config
+
+GROUPS = ["robot", "scenario", "learner", "classifier", "optimizer", "planner", "tracking"]
+
+
+def options(group):
+    return sorted(p.stem for p in (CONF / group).glob("*.yaml"))
+
+
+@pytest.mark.parametrize("group,option", [(g, o) for g in GROUPS for o in options(g)])
+def test_every_group_option_composes_and_passes_checks(group, option):
+    cfg = compose_config([f"{group}={option}"])
+    check_config(cfg)
+    assert cfg[group] is not None
+
+
+@pytest.mark.parametrize("option", options("learner") + options("classifier"))
+def test_learners_instantiate_as_estimators(option):
+    group = "classifier" if option in options("classifier") else "learner"
+    estimator = instantiate(compose_config([f"{group}={option}"])[group])
+    assert hasattr(estimator, "fit") and hasattr(estimator, "get_params")
+
+
+@pytest.mark.parametrize("option", options("optimizer"))
+def test_optimizers_instantiate(option):
+    assert hasattr(instantiate(compose_config([f"optimizer={option}"]).optimizer), "minimize")
+
+
+@pytest.mark.parametrize("option", options("features"))
+def test_feature_spaces_compose_into_an_action(option):
+    cfg = compose_config([f"features@robot.actions.goto_pose.features={option}"])
+    features = instantiate(cfg.robot.actions.goto_pose.features)
+    assert len(features.names) >= 1
+
+
+@pytest.mark.parametrize(
+    "override,message",
+    [
+        ("robot.actions.goto_pose.n_train=-5", "robot.actions.goto_pose.n_train must be >= 1"),
+        ("robot.world.v_max_mps=0", "robot.world.v_max_mps must be > 0"),
+        ("robot.world.v_max_mps=fast", "robot.world.v_max_mps must be a number"),
+        ("workers=0", "workers must be >= 1"),
+        ("seed=1.5", "seed must be an integer"),
+    ],
+)
+def test_bad_values_are_named(override, message):
+    with pytest.raises(ConfigError, match=message.replace(".", r"\.")):
+        check_config(compose_config([override]))
+
+
+def run_cli(*args, cwd):
+    return subprocess.run([sys.executable, "-m", "hri_pipeline", *args], cwd=cwd, capture_output=True, text=True, timeout=120)
+
+
+def test_cli_rejects_out_of_range_value_before_work(tmp_path):
+    result = run_cli("robot.world.v_max_mps=-1", f"data_dir={tmp_path / 'data'}", cwd=tmp_path)
+    assert result.returncode == 2
+    assert "robot.world.v_max_mps must be > 0" in result.stderr
+    assert not (tmp_path / "data").exists() and not (tmp_path / "mlflow.db").exists()
+
+
+def test_cli_unknown_option_lists_choices(tmp_path):
+    result = run_cli("robot=hovercraft", cwd=tmp_path)
+    assert result.returncode != 0
+    assert "Available options" in result.stderr and "pioneer" in result.stderr

@@ -1,0 +1,43 @@
+"""A small end-to-end run of the action_models scenario, and its reuse on a second run."""
+
+import mlflow
+import pandas as pd
+
+from hri_pipeline.pipeline.runner import main
+from tests.conftest import compose_config
+
+
+def test_action_models_run_then_reuse(tmp_path, tracking_overrides, capsys):
+    overrides = tracking_overrides + [
+        "robot=pioneer",
+        "scenario=action_models",
+        "scenario.actions=[goto_pose]",
+        "robot.actions.goto_pose.n_train=16",
+        "collection.chunk_size=8",
+        "workers=2",
+    ]
+    assert main(compose_config(overrides)) == 0
+    first = capsys.readouterr().out
+    assert "Table I" in first and "goto_pose" in first
+
+    assert main(compose_config(overrides)) == 0
+    client = mlflow.MlflowClient(f"sqlite:///{tmp_path / 'mlflow.db'}")
+    runs = client.search_runs(
+        [client.get_experiment_by_name("hri_pipeline").experiment_id],
+        filter_string="tags.scenario = 'action_models'",
+        order_by=["attributes.start_time ASC"],
+    )
+    assert len(runs) == 2
+    tables = [
+        pd.read_csv(client.download_artifacts(r.info.run_id, "tables/table_I.csv", str(tmp_path / f"t{i}")))
+        for i, r in enumerate(runs)
+    ]
+    assert tables[0]["reused"].tolist() == [False] and tables[1]["reused"].tolist() == [True]
+    assert tables[0]["mae_s"].tolist() == tables[1]["mae_s"].tolist()
+    assert tables[0]["n"].tolist() == [16]
+    # the trained model was registered under the robot-action name, with its rules
+    versions = client.search_model_versions("name = 'pioneer-goto_pose-duration'")
+    assert len(versions) == 1
+    rules = client.download_artifacts(versions[0].run_id, "model_rules.txt", str(tmp_path / "rules"))
+    text = open(rules).read()
+    assert "IF" in text and "THEN" in text and "[n=" in text
