@@ -32,6 +32,7 @@ SUPPORTED_FEATURES = frozenset(
     }
 )
 
+_UP_PLACE = re.compile(r"line:\s*(\d+),\s*col\s*(\d+)")
 _REQUIREMENTS = re.compile(r"\(\s*:requirements\b([^)]*)\)", re.IGNORECASE)
 
 
@@ -53,6 +54,9 @@ def _parse_error(path: str | Path, exc: Exception) -> PDDLParseError:
     reason = getattr(exc, "msg", None) or str(exc) or type(exc).__name__
     if line is not None and getattr(exc, "line", None):
         reason = f"{reason}, near {exc.line.strip()[:60]!r}"
+    elif line is None:  # UP's semantic errors carry the place in their text
+        found = _UP_PLACE.search(reason)
+        line, col = (int(found.group(1)), int(found.group(2))) if found else (None, None)
     return PDDLParseError(str(path), reason, line, col)
 
 

@@ -1,0 +1,110 @@
+"""Instantiation (paper Fig. 8): bound values from the belief, free parameters with ranges."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from hri_pipeline.planning import (
+    FreeParameter,
+    InstantiatedPlan,
+    StepParameter,
+    instantiate,
+    normalise_name,
+)
+
+from .conftest import KITCHEN_BELIEF, KITCHEN_SKILLS, SOCCER_BELIEF, SOCCER_SKILLS
+
+
+@pytest.fixture(scope="module")
+def soccer(soccer_plan, soccer_bindings) -> InstantiatedPlan:
+    return instantiate(soccer_plan, soccer_bindings, SOCCER_BELIEF, SOCCER_SKILLS)
+
+
+def test_soccer_prints_like_fig8(soccer: InstantiatedPlan):
+    assert str(soccer).splitlines() == [
+        "approach_ball(x=0,y=1,phi=0,v=0,x_g=3,y_g=1,phi_g=[-3.14,3.14],v_g=[0,0.3])",
+        "dribble_ball(x=3,y=1,phi=[-3.14,3.14],v=[0,0.3],x_g=1,y_g=3,phi_g=2.6,v_g=0)",
+    ]
+
+
+def test_soccer_free_parameters_are_shared(soccer: InstantiatedPlan):
+    assert soccer.free_parameters == (
+        FreeParameter("pos2.phi", -math.pi, math.pi),
+        FreeParameter("pos2.v", 0.0, 0.3),
+    )
+    approach, dribble = soccer.steps
+    assert approach.skill == "approach_ball" and approach.symbolic == "(approachball pos1 pos2)"
+    assert approach.free == {"phi_g": "pos2.phi", "v_g": "pos2.v"}
+    assert dribble.free == {"phi": "pos2.phi", "v": "pos2.v"}  # the same variables: the subgoal
+    assert approach.bound == {"x": 0, "y": 1, "phi": 0, "v": 0, "x_g": 3, "y_g": 1}
+    low, high = soccer.bounds
+    np.testing.assert_allclose(low, [-math.pi, 0])
+    np.testing.assert_allclose(high, [math.pi, 0.3])
+
+
+def test_parameters_for_vector_and_batch(soccer: InstantiatedPlan):
+    first, second = soccer.parameters_for([0.5, 0.2])
+    assert first == {"x": 0, "y": 1, "phi": 0, "v": 0, "x_g": 3, "y_g": 1, "phi_g": 0.5, "v_g": 0.2}
+    assert (second["phi"], second["v"], second["x_g"], second["phi_g"]) == (0.5, 0.2, 1, 2.6)
+    X = np.array([[0.5, 0.2], [-1.0, 0.1], [2.0, 0.0]])
+    batch = soccer.parameters_for_batch(X)
+    assert list(batch[0]) == SOCCER_SKILLS["approach_ball"]
+    np.testing.assert_array_equal(batch[1]["phi"], X[:, 0])
+    np.testing.assert_array_equal(batch[0]["x_g"], [3, 3, 3])
+    with pytest.raises(ValueError, match="2 free-parameter values"):
+        soccer.parameters_for([0.5])
+    with pytest.raises(ValueError, match=r"\(n, 2\)"):
+        soccer.parameters_for_batch(np.zeros((3, 3)))
+
+
+def test_belief_changes_bound_values(soccer_plan, soccer_bindings):
+    belief = dict(SOCCER_BELIEF, **{"ball.x": -2.0, "robot.v": 0.4})
+    plan = instantiate(soccer_plan, soccer_bindings, belief, SOCCER_SKILLS)
+    assert plan.steps[0].bound["v"] == 0.4 and plan.steps[1].bound["x"] == -2.0
+
+
+def test_kitchen_free_base_poses(kitchen_plan, kitchen_bindings):
+    plan = instantiate(kitchen_plan, kitchen_bindings, KITCHEN_BELIEF, KITCHEN_SKILLS)
+    n_cups = kitchen_plan.actions.count("pickup")
+    names = plan.free_names
+    base = [f"base_{t}.{a}" for t in "ab" for a in ("x", "y", "phi")]
+    spots = [f"spot_b{i}.{a}" for i in range(1, n_cups + 1) for a in ("x", "y")]
+    assert sorted(names) == sorted(base + spots)
+    free = {f.name: f for f in plan.free_parameters}
+    assert (free["base_a.x"].low, free["base_a.x"].high) == pytest.approx((1.6, 2.4))  # table_a.x -+ 0.4
+    assert (free["base_b.y"].low, free["base_b.y"].high) == pytest.approx((2.0, 2.4))  # table_b.y - 1 .. -0.6
+    assert [s.skill for s in plan.steps] == [
+        {"gotopose": "goto_pose", "pickup": "pick_up", "putdown": "put_down"}[a] for a in kitchen_plan.actions
+    ]
+    go, pick, go_b, put = plan.steps[:4]
+    assert go.bound == {"x": 0, "y": 0, "phi": 0, "v": 0, "v_g": 0}  # stops at the table
+    assert go.free == {"x_g": "base_a.x", "y_g": "base_a.y", "phi_g": "base_a.phi"}
+    assert pick.free == {"x": "base_a.x", "y": "base_a.y", "phi": "base_a.phi"}
+    cup = pick.args[0]  # pyperplan's tie-breaking (hash seed) decides which cup goes first
+    assert pick.bound == {"obj_x": KITCHEN_BELIEF[f"{cup}.x"], "obj_y": KITCHEN_BELIEF[f"{cup}.y"], "obj_z": 0.75}
+    assert go_b.free["x"] == "base_a.x" and go_b.free["x_g"] == "base_b.x"
+    assert put.free["obj_x"] == f"{put.args[1]}.x" and put.bound["obj_z"] == 0.75
+    x = np.array([(f.low + f.high) / 2 for f in plan.free_parameters])
+    params = plan.parameters_for(x)
+    assert params[1]["x"] == params[0]["x_g"] == pytest.approx(2.0)
+
+
+def test_name_normalisation():
+    assert normalise_name("approach_ball") == normalise_name("approachBall") == normalise_name("approachball")
+    assert normalise_name("goto-pose") == "gotopose"
+
+
+def test_values_are_checked():
+    with pytest.raises(ValueError, match="exactly one"):
+        StepParameter("x", value=1.0, free="pos2.x")
+    with pytest.raises(ValueError, match="low < high"):
+        FreeParameter("pos2.v", 0.3, 0.0)
+    with pytest.raises(ValueError, match="pos2.phi"):
+        FreeParameter("phi", 0.0, 1.0)
+    with pytest.raises(ValueError, match="unknown free"):
+        from hri_pipeline.planning import InstantiatedStep
+
+        InstantiatedPlan((InstantiatedStep(1, "s", "a", (), (StepParameter("x", free="p.x"),)),), ())
