@@ -171,7 +171,10 @@ class EvaluationTracker:
 
     def to_params(self, U: np.ndarray) -> np.ndarray:
         """Map unit-cube points of the free parameters to full parameter vectors."""
-        U = np.clip(np.asarray(U, dtype=float).reshape(-1, self.n_free), 0.0, 1.0)
+        U = np.atleast_2d(np.asarray(U, dtype=float))
+        if U.ndim != 2 or U.shape[1] != self.n_free:
+            raise ValueError(f"{self.optimizer}: expected points of shape (n, {self.n_free}), got {U.shape}")
+        U = np.clip(U, 0.0, 1.0)
         b = self.bounds
         X = np.repeat(b.low[None, :], U.shape[0], axis=0)
         X[:, self._free] = b.low[self._free] + U * b.width[self._free]
@@ -232,7 +235,11 @@ class EvaluationTracker:
 
 
 class StallCounter:
-    """Counts iterations in which the best cost improved by less than ``tol``."""
+    """Counts iterations in which the best cost improved by less than ``tol``.
+
+    Nothing counts as a stall before the first valid point: an optimizer keeps looking for
+    one until its budget is spent.
+    """
 
     def __init__(self, tol: float, patience: int) -> None:
         self.tol = tol
@@ -242,7 +249,7 @@ class StallCounter:
 
     def update(self, best: float) -> bool:
         """Record this iteration's best; True when ``patience`` is exhausted."""
-        improved = best < self._best - self.tol if np.isfinite(self._best) else np.isfinite(best)
+        improved = not np.isfinite(best) or not np.isfinite(self._best) or best < self._best - self.tol
         self.stalled = 0 if improved else self.stalled + 1
         self._best = min(self._best, best)
         return self.stalled >= self.patience

@@ -20,6 +20,8 @@ class CMAESOptimizer(BaseOptimizer):
     at ``tolx``, after ``patience`` iterations without improvement by ``tol``, or when
     ``max_evaluations`` (shared by all runs) is spent. ``n_restarts`` further runs start
     at random points with the population multiplied by ``popsize_factor`` each time.
+    While nothing valid has been found, a run gives up after ``patience`` iterations and
+    another starts elsewhere (not counted in ``n_restarts``), until the budget is spent.
     ``popsize=0`` means cma's default ``4 + 3 ln n``. Sampling uses the passed rng only.
     """
 
@@ -55,7 +57,8 @@ class CMAESOptimizer(BaseOptimizer):
         dim = max(d, 2)  # cma cannot bound a 1-D problem: add an ignored coordinate
         popsize = self.popsize or int(4 + 3 * np.log(dim))
         n_iterations = 0
-        for restart in range(self.n_restarts + 1):
+        restart = 0
+        while restart <= self.n_restarts or evaluate.best_x is None:
             budget = self.max_evaluations - evaluate.n_evaluations
             if budget <= 0:
                 break
@@ -82,4 +85,7 @@ class CMAESOptimizer(BaseOptimizer):
                 n_iterations += 1
                 if stall.update(evaluate.best_fun) or evaluate.n_evaluations >= self.max_evaluations:
                     break
+                if evaluate.best_x is None and es.countiter >= self.patience:
+                    break  # nothing valid yet: look elsewhere, not counted as a restart
+            restart += evaluate.best_x is not None
         return n_iterations

@@ -10,9 +10,11 @@ from hri_pipeline.optimization.base import BaseOptimizer, EvaluationTracker, che
 class DifferentialEvolutionOptimizer(BaseOptimizer):
     """SciPy DE, vectorised with deferred updating and no polishing.
 
-    ``tol`` is 0 and ``atol`` tiny, so the run only stops early once the whole population
+    ``tol`` is 0 and ``atol`` tiny, so a run only stops early once the whole population
     has the same cost (a flat piece); otherwise after ``maxiter`` generations.
-    INVALID costs become a finite penalty above every valid cost seen.
+    INVALID costs become a finite penalty above every valid cost seen; a population that is
+    all INVALID is flat too, so then DE restarts from a fresh population while generations
+    of the ``maxiter`` budget remain.
     ``popsize`` is SciPy's multiplier: the population holds ``popsize * n_free`` points.
     """
 
@@ -49,20 +51,28 @@ class DifferentialEvolutionOptimizer(BaseOptimizer):
             if self.mutation_min == self.mutation_max
             else (self.mutation_min, self.mutation_max)
         )
-        res = differential_evolution(
-            lambda U: evaluate.penalized(U.T),  # vectorised: SciPy passes shape (n_free, S)
-            bounds=[(0.0, 1.0)] * evaluate.n_free,
-            strategy=self.strategy,
-            maxiter=self.maxiter,
-            popsize=self.popsize,
-            tol=0.0,
-            atol=self.atol,
-            mutation=mutation,
-            recombination=self.recombination,
-            rng=rng,
-            polish=False,
-            init=self.init,
-            updating="deferred",
-            vectorized=True,
-        )
-        return int(res.nit)
+        n_iterations = 0
+        while n_iterations < self.maxiter and (n_iterations == 0 or evaluate.best_x is None):
+            try:
+                res = differential_evolution(
+                    lambda U: evaluate.penalized(U.T),  # vectorised: SciPy passes (n_free, S)
+                    bounds=[(0.0, 1.0)] * evaluate.n_free,
+                    strategy=self.strategy,
+                    maxiter=self.maxiter - n_iterations,
+                    popsize=self.popsize,
+                    tol=0.0,
+                    atol=self.atol,
+                    mutation=mutation,
+                    recombination=self.recombination,
+                    rng=rng,
+                    polish=False,
+                    init=self.init,
+                    updating="deferred",
+                    vectorized=True,
+                )
+            except RuntimeError as e:  # SciPy wraps our ValueError (NaN, shape) in RuntimeError
+                if isinstance(e.__cause__, ValueError):
+                    raise e.__cause__ from None
+                raise
+            n_iterations += max(1, int(res.nit))
+        return n_iterations
