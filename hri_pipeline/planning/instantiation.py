@@ -233,7 +233,8 @@ def instantiate(
     free: dict[str, FreeParameter] = {}
     values: dict[str, float] = {}  # "obj.attr" -> bound value
 
-    def resolve(obj: str, attr: str, where: str) -> StepParameter | str | float:
+    def resolve(obj: str, attr: str, where: str) -> str | float:
+        """The bound value of ``obj.attr``, or the name of its free parameter."""
         key = f"{obj}.{attr}"
         if key in values:
             return values[key]

@@ -101,12 +101,12 @@ def _name(node, binding: dict[str, str]) -> str:
     raise UnsupportedRequirementError(f"unsupported term {node} (expected an object or parameter)")
 
 
-def literals(node, binding: dict[str, str], where: str) -> list[Literal]:
-    """A conjunction of (negated) atoms; equalities are decided here, ``False`` yields ``[None]``."""
+def literals(node, binding: dict[str, str], where: str) -> list[Literal | None]:
+    """A conjunction of (negated) atoms; equalities are decided here, a false one yields ``None``."""
     if node.is_and():
         return [lit for arg in node.args for lit in literals(arg, binding, where)]
     if node.is_bool_constant():
-        return [] if node.bool_constant_value() else [None]  # type: ignore[list-item]
+        return [] if node.bool_constant_value() else [None]
     positive = True
     if node.is_not():
         node, positive = node.arg(0), False
@@ -115,7 +115,7 @@ def literals(node, binding: dict[str, str], where: str) -> list[Literal]:
         return [Literal(atom, positive)]
     if node.is_equals():
         same = _name(node.arg(0), binding) == _name(node.arg(1), binding)
-        return [] if same == positive else [None]  # type: ignore[list-item]
+        return [] if same == positive else [None]
     raise UnsupportedRequirementError(f"{where}: condition {node} is not a conjunction of literals")
 
 

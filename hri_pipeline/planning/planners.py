@@ -6,7 +6,6 @@ import time
 import warnings
 from pathlib import Path
 
-import unified_planning as up
 from unified_planning.engines import CompilationKind, PlanGenerationResultStatus as Status
 from unified_planning.engines import ValidationResultStatus
 from unified_planning.shortcuts import Compiler, OneshotPlanner, PlanValidator
@@ -26,8 +25,6 @@ from hri_pipeline.planning.pddl_io import (
     read_problem,
 )
 from hri_pipeline.planning.plan import PlanResult
-
-up.shortcuts.get_environment().credits_stream = None
 
 PLANNERS = ("pyperplan", "pyperplan-opt", "fast-downward", "fast-downward-opt")
 _SOLVED = {Status.SOLVED_SATISFICING, Status.SOLVED_OPTIMALLY}

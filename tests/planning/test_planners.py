@@ -52,3 +52,17 @@ def test_plan_values_are_checked():
         Atom("on", ["a", "b"])  # type: ignore[arg-type]
     with pytest.raises(AttributeError):
         Atom("on", ("a",)).predicate = "off"  # type: ignore[misc]
+
+
+def test_validator_rejects_a_wrong_plan():
+    from unified_planning.plans import ActionInstance, SequentialPlan
+
+    from hri_pipeline.planning.errors import InvalidPlanError
+    from hri_pipeline.planning.pddl_io import read_problem
+    from hri_pipeline.planning.planners import validate
+
+    problem = read_problem(PDDL / "soccer/domain.pddl", PDDL / "soccer/approach_dribble.pddl")
+    pos = {o.name: o for o in problem.all_objects}
+    wrong = SequentialPlan([ActionInstance(problem.action("dribbleball"), (pos["pos2"], pos["pos3"]))])
+    with pytest.raises(InvalidPlanError, match="invalid"):
+        validate(problem, wrong)
