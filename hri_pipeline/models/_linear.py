@@ -24,10 +24,8 @@ class LinearFit:
 def adjusted_error(abs_error: np.ndarray | float, n: int, n_params: np.ndarray | int, penalty: float) -> np.ndarray:
     """M5's error estimate (n + penalty*v) / (n - v) * MAE; infinite when n <= v."""
     v = np.asarray(n_params, dtype=np.float64)
-    mae = np.asarray(abs_error, dtype=np.float64) / max(n, 1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        factor = np.where(n > v, (n + penalty * v) / (n - v), np.inf)
-        return np.where(n > v, factor * mae, np.inf)
+    estimate = (n + penalty * v) / np.maximum(n - v, 1e-300) * (np.asarray(abs_error, dtype=np.float64) / max(n, 1))
+    return np.where(n > v, estimate, np.inf)
 
 
 def fit_linear(
@@ -68,7 +66,7 @@ def fit_linear(
         if subsets.shape[1]:
             A = gram[subsets[:, :, None], subsets[:, None, :]]
             b = zty[subsets][:, :, None]
-            np.put_along_axis(betas, subsets, np.linalg.solve(A, b)[:, :, 0], axis=1)
+            betas[np.arange(subsets.shape[0])[:, None], subsets] = np.linalg.solve(A, b)[:, :, 0]
         return betas
 
     keep = np.arange(k)
@@ -76,8 +74,8 @@ def fit_linear(
     abs_err = float(np.abs(yc - Z @ beta).sum())
     err = float(adjusted_error(abs_err, n, k + 1, penalty))
     while eliminate and keep.size:
-        drops = np.array([np.delete(keep, j) for j in range(keep.size)], dtype=np.intp)
-        drops = drops.reshape(keep.size, keep.size - 1)
+        drops = np.broadcast_to(keep, (keep.size, keep.size))[~np.eye(keep.size, dtype=bool)]
+        drops = drops.reshape(keep.size, keep.size - 1)  # row j: keep without its j-th entry
         betas = solve(drops)
         abs_errs = np.abs(yc[:, None] - Z @ betas.T).sum(axis=0)
         errs = adjusted_error(abs_errs, n, keep.size, penalty)

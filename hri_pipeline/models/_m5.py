@@ -32,6 +32,7 @@ def install_models(tree: GrownTree, X: np.ndarray, y: np.ndarray, opts: ModelOpt
     referenced = np.zeros((n_nodes, p), dtype=bool)  # features in tests/models of the subtree
     abs_error = np.zeros(n_nodes)  # training |residual| sum of the (pruned) subtree
     n_params = np.zeros(n_nodes, dtype=np.intp)
+    negligible = 1e-5 * float(y.std())
     for node in range(n_nodes - 1, -1, -1):  # children have larger ids than parents
         rows = tree.rows[node]
         left, right = tree.left[node], tree.right[node]
@@ -60,8 +61,10 @@ def install_models(tree: GrownTree, X: np.ndarray, y: np.ndarray, opts: ModelOpt
         sub_error = abs_error[left] + abs_error[right]
         sub_params = n_params[left] + n_params[right] + 1
         n = rows.shape[0]
-        if opts.pruning and adjusted_error(fit.abs_error, n, fit.n_params, opts.pruning_penalty) <= adjusted_error(
-            sub_error, n, sub_params, opts.pruning_penalty
+        model_error = adjusted_error(fit.abs_error, n, fit.n_params, opts.pruning_penalty)
+        if opts.pruning and (
+            model_error <= adjusted_error(sub_error, n, sub_params, opts.pruning_penalty)
+            or model_error < negligible  # exact fit: rounding noise must not keep the subtree
         ):
             is_leaf[node] = True
             referenced[node] = fit.used

@@ -1,8 +1,9 @@
 """M5 / M5' model tree regressor (Quinlan 1992; Wang & Witten 1997), scikit-learn compatible.
 
-Growing splits nodes by standard-deviation reduction. Each node gets a linear model (by
-default, as in M5, over the features tested or modelled in its subtree, with greedy attribute
-elimination by M5's adjusted error ``(n + v) / (n - v) * MAE``). Pruning replaces a subtree by
+Growing splits nodes by standard-deviation reduction. Each node gets a ridge linear model
+(over all features, or as in Quinlan's M5 over the features tested or modelled in its
+subtree), simplified by greedy attribute elimination with M5's adjusted error
+``(n + v) / (n - v) * MAE``. Pruning replaces a subtree by
 its node's model when that is no worse by the same estimate. Smoothing (M5, constant k) is
 folded into one linear model per leaf, so ``predict`` is a vectorised traversal plus a dot
 product.
@@ -41,9 +42,10 @@ class M5ModelTree(RegressorMixin, BaseEstimator):
     pruning : prune bottom-up by M5's adjusted error.
     smoothing : M5 smoothing along the root-to-leaf path, constant ``smoothing_k``.
     smoothing_k : the smoothing constant k (M5: 15).
-    model_features : ``"subtree"`` (M5: a node's model uses the features tested or modelled in
-        its subtree, so grown leaves start as constants) or ``"all"`` (every node regresses on
-        all features).
+    model_features : ``"all"`` (every node, leaves included, regresses on all features, then
+        attribute elimination) or ``"subtree"`` (Quinlan's M5: a node's model uses the features
+        tested or modelled in its subtree, so grown leaves start as constants; with large
+        leaves this is little better than a constant-leaf tree).
     attribute_elimination : greedily drop model attributes while the adjusted error does not rise.
     pruning_penalty : ``c`` in the estimate ``(n + c v) / (n - v) * MAE`` (M5: 1, Weka: 2).
     ridge_alpha : ridge penalty ``alpha * n`` on standardised features (numerical safety).
@@ -64,7 +66,7 @@ class M5ModelTree(RegressorMixin, BaseEstimator):
         pruning: bool = True,
         smoothing: bool = True,
         smoothing_k: float = 15.0,
-        model_features: str = "subtree",
+        model_features: str = "all",
         attribute_elimination: bool = True,
         pruning_penalty: float = 1.0,
         ridge_alpha: float = 1e-6,
