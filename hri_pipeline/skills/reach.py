@@ -52,6 +52,11 @@ class Reach:
             [params["q1"], params["q2"]], [params["qd1"], params["qd2"]]
         )
 
+    def start_state(self, world: PowerCubeArmWorld) -> dict[str, float]:
+        """The arm's current joint state as start parameters ``q1, q2, qd1, qd2``."""
+        q, qd = world.joint_state()
+        return self._state_dict(q.tolist(), qd.tolist())
+
     def execute(
         self,
         world: PowerCubeArmWorld,
@@ -156,6 +161,12 @@ class Reach:
         return True
 
     @staticmethod
+    def _state_dict(q: list[float], qd: list[float]) -> dict[str, float]:
+        state = {name: float(v) for name, v in zip(JOINT_NAMES, q)}
+        state.update({f"qd{name[1:]}": float(v) for name, v in zip(JOINT_NAMES, qd)})
+        return state
+
+    @staticmethod
     def _outcome(
         duration_s: float,
         failure: str | None,
@@ -163,13 +174,11 @@ class Reach:
         qd: list[float],
         rows: list[list[float]] | None,
     ) -> Outcome:
-        final = {name: float(v) for name, v in zip(JOINT_NAMES, q)}
-        final.update({f"qd{i + 1}": float(v) for i, v in enumerate(qd)})
         return Outcome(
             duration_s=float(duration_s),
             success=failure is None,
             failure=failure,
-            final_state=final,
+            final_state=Reach._state_dict(q, qd),
             trajectory=None if rows is None else np.asarray(rows, dtype=float),
             trajectory_columns=TRAJECTORY_COLUMNS if rows is not None else (),
         )
