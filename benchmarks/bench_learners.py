@@ -18,6 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
+from threadpoolctl import threadpool_limits
 
 from hri_pipeline.models.checks import check_predictions
 from hri_pipeline.models.learners import (
@@ -79,7 +80,8 @@ def learners() -> dict[str, object]:
         "M5 model tree (unpruned, smoothed)": M5ModelTree(pruning=False),
         "M5 model tree (unpruned, unsmoothed)": M5ModelTree(pruning=False, smoothing=False),
         "M5 (M5 subtree features)": M5ModelTree(model_features="subtree"),
-        "M5 (residual SDR, unsmoothed)": M5ModelTree(split_criterion="residual_sdr", smoothing=False),
+        "M5 (residual SDR)": M5ModelTree(split_criterion="residual_sdr"),
+        "M5 (best_linear split)": M5ModelTree(split_criterion="best_linear"),
         "LightGBM linear_tree": lgbm_linear_tree(),
         "HistGradientBoosting": hist_gradient_boosting(),
         "DecisionTreeRegressor": decision_tree_regressor(),
@@ -101,7 +103,14 @@ def main() -> None:
     parser.add_argument("--target", default="duration_s", help="target column of --data")
     parser.add_argument("--predict-rows", type=int, default=1_000_000, help="rows for the throughput test")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--threads", type=int, default=1, help="BLAS/OpenMP threads for every learner")
     args = parser.parse_args()
+    with threadpool_limits(args.threads):
+        run(args)
+
+
+def run(args: argparse.Namespace) -> None:
+    """Print the comparison table and the model-tree timings."""
     rng = np.random.default_rng(args.seed)
 
     frame, target = load(args, rng)

@@ -66,6 +66,16 @@ def best_split(X: np.ndarray, y: np.ndarray, min_samples_leaf: int) -> Split | N
     return Split(feature=feature, threshold=float(threshold), sdr=sdr)
 
 
+def _linear_split_error(X: np.ndarray, y: np.ndarray, split: Split, ridge_alpha: float) -> float:
+    """Summed absolute residuals of least-squares fits on both sides of ``split``."""
+    goes_left = X[:, split.feature] <= split.threshold
+    every = np.ones(X.shape[1], dtype=bool)
+    return sum(
+        fit_linear(X[side], y[side], every, ridge_alpha=ridge_alpha, eliminate=False, penalty=1.0).abs_error
+        for side in (goes_left, ~goes_left)
+    )
+
+
 def grow_tree(
     X: np.ndarray,
     y: np.ndarray,
@@ -74,14 +84,15 @@ def grow_tree(
     min_samples_leaf: int,
     min_sd_fraction: float,
     max_depth: int | None,
-    on_residuals: bool = False,
+    criterion: str = "sdr",
     ridge_alpha: float = 1e-6,
 ) -> GrownTree:
     """Split depth-first until a node has < ``min_samples_split`` rows, its SD is below
     ``min_sd_fraction`` of the root's, ``max_depth`` is reached, or no split helps.
 
-    With ``on_residuals``, SD and SDR are taken of the residuals of a least-squares fit of
-    the node's rows (an extension of M5: splits then target what a line cannot explain).
+    ``criterion``: ``"sdr"`` (M5) splits on the target; ``"residual_sdr"`` takes SD and SDR of
+    the residuals of a least-squares fit of the node's rows; ``"best_linear"`` keeps whichever
+    of those two splits leaves the smaller summed |residual| of linear fits on its two sides.
     """
     root_sd = float(y.std())
     all_features = np.ones(X.shape[1], dtype=bool)
@@ -106,10 +117,11 @@ def grow_tree(
         node = stack.pop()
         idx = rows[node]
         node_y = y[idx]
-        if on_residuals:
+        residuals = None
+        if criterion != "sdr":
             fit = fit_linear(X[idx], node_y, all_features, ridge_alpha=ridge_alpha, eliminate=False, penalty=1.0)
-            node_y = node_y - X[idx] @ fit.coef - fit.intercept
-        sd = float(node_y.std())
+            residuals = node_y - X[idx] @ fit.coef - fit.intercept
+        sd = float((residuals if criterion == "residual_sdr" else node_y).std())
         if (
             idx.shape[0] < min_samples_split
             or sd <= 0.0
@@ -117,7 +129,14 @@ def grow_tree(
             or (max_depth is not None and depths[node] >= max_depth)
         ):
             continue
-        split = best_split(X[idx], node_y, min_samples_leaf)
+        if criterion == "sdr":
+            split = best_split(X[idx], node_y, min_samples_leaf)
+        elif criterion == "residual_sdr":
+            split = best_split(X[idx], residuals, min_samples_leaf)
+        else:
+            candidates = [best_split(X[idx], node_y, min_samples_leaf), best_split(X[idx], residuals, min_samples_leaf)]
+            candidates = [c for c in candidates if c is not None]
+            split = min(candidates, key=lambda c: _linear_split_error(X[idx], node_y, c, ridge_alpha), default=None)
         if split is None:
             continue
         goes_left = X[idx, split.feature] <= split.threshold

@@ -24,7 +24,7 @@ from ._m5 import ModelOptions, fold_smoothing, install_models
 from ._rules import tree_rules
 
 _MODEL_FEATURES = ("subtree", "all")
-_SPLIT_CRITERIA = ("sdr", "residual_sdr")
+_SPLIT_CRITERIA = ("sdr", "residual_sdr", "best_linear")
 
 
 class M5ModelTree(RegressorMixin, BaseEstimator):
@@ -35,9 +35,11 @@ class M5ModelTree(RegressorMixin, BaseEstimator):
     min_samples_split : a node with fewer rows becomes a leaf.
     min_samples_leaf : each side of a split keeps at least this many rows.
     min_sd_fraction : a node whose target SD is below this fraction of the root's is a leaf.
-    split_criterion : ``"sdr"`` (M5: SD reduction of the target) or ``"residual_sdr"`` (SD and
-        its reduction taken of the residuals of the node's least-squares fit; not in M5, but
-        splits then go where a line does not fit, which suits data with a dominant linear trend).
+    split_criterion : ``"sdr"`` (M5: SD reduction of the target), ``"residual_sdr"`` (SD and
+        its reduction of the residuals of the node's least-squares fit: splits go where a line
+        does not fit; poor when a split flips a slope) or ``"best_linear"`` (of those two SDR
+        splits, the one whose two sides are fitted better by least squares; ~2x fit time).
+        The last two are extensions, not M5.
     max_depth : optional depth limit (None: unlimited).
     pruning : prune bottom-up by M5's adjusted error.
     smoothing : M5 smoothing along the root-to-leaf path, constant ``smoothing_k``.
@@ -115,7 +117,7 @@ class M5ModelTree(RegressorMixin, BaseEstimator):
             min_samples_leaf=int(self.min_samples_leaf),
             min_sd_fraction=float(self.min_sd_fraction),
             max_depth=None if self.max_depth is None else int(self.max_depth),
-            on_residuals=self.split_criterion == "residual_sdr",
+            criterion=self.split_criterion,
             ridge_alpha=float(self.ridge_alpha),
         )
         opts = ModelOptions(

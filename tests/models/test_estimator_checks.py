@@ -10,7 +10,7 @@ from hri_pipeline.models import M5ModelTree
 @parametrize_with_checks(
     [
         M5ModelTree(),
-        M5ModelTree(split_criterion="residual_sdr", model_features="all", smoothing=False),
+        M5ModelTree(split_criterion="best_linear", model_features="subtree", smoothing=False),
     ]
 )
 def test_sklearn_compatible(estimator, check) -> None:

@@ -65,6 +65,21 @@ def test_recovers_piecewise_linear_function(data) -> None:
     assert np.abs(smoothed.predict(X_test) - y_test).mean() < 0.5 * mae_tree
 
 
+@pytest.mark.parametrize("criterion", ["best_linear", "residual_sdr"])
+def test_linear_aware_splits(data, criterion) -> None:
+    """best_linear finds the kink and the slope flip (measured 0.041 vs DTR 0.160, floor
+    0.040); residual_sdr alone cannot see the slope flip in x1, so it only has to beat DTR."""
+    (X, y), (X_test, y_test) = data
+    leaf = 40
+    mae_tree = np.abs(DecisionTreeRegressor(min_samples_leaf=leaf).fit(X, y).predict(X_test) - y_test).mean()
+    m5 = M5ModelTree(split_criterion=criterion, min_samples_leaf=leaf, min_samples_split=2 * leaf, smoothing=False)
+    mae_m5 = np.abs(m5.fit(X, y).predict(X_test) - y_test).mean()
+    if criterion == "best_linear":
+        assert mae_m5 < mae_tree / 3 and mae_m5 < 1.1 * 0.05 * np.sqrt(2.0 / np.pi)
+    else:
+        assert mae_m5 < mae_tree
+
+
 def test_pruning_shrinks_tree_on_pure_noise() -> None:
     rng = np.random.default_rng(2)
     X, y = rng.uniform(-1, 1, (600, 3)), rng.normal(0, 1, 600)
