@@ -161,11 +161,11 @@ def chain_12d(models: ActionModels, rng: np.random.Generator) -> Problem:
 
 
 def reference_optimizers() -> list[BaseOptimizer]:
-    """Large-budget runs that define the reference optimum for >= 10-D problems."""
+    """Large-budget runs (5-20x the defaults) that define the reference for >= 10-D problems."""
     return [
-        GeneticOptimizer(population_size=120, max_generations=300, patience=80),
-        DifferentialEvolutionOptimizer(popsize=30, maxiter=400),
-        CMAESOptimizer(max_evaluations=40_000, n_restarts=6, patience=150),
+        GeneticOptimizer(population_size=300, max_generations=250, patience=60),
+        DifferentialEvolutionOptimizer(popsize=20, maxiter=300),
+        CMAESOptimizer(max_evaluations=15_000, n_restarts=4, patience=100),
     ]
 
 
@@ -205,7 +205,7 @@ def run(problem_fn: Callable, optimizers: dict[str, BaseOptimizer], n_instances:
         ref = min(ref, *found.values())
         for k in optimizers:
             gaps[k].append(100.0 * (found[k] - ref) / abs(ref) if np.isfinite(found[k]) else np.inf)
-    ref_kind = "grid 401^2" if "2d" in name else "best of all incl. large-budget GA/DE/CMA-ES"
+    ref_kind = "grid 401^2" if p.bounds.dim <= 2 else "best of all incl. large-budget GA/DE/CMA-ES"
     print(f"\n{name}: {n_instances} instances, gap to {ref_kind} (reference took {np.median(ref_times):.2f} s/instance)")
     print(f"  {'optimizer':<24}{'med ms':>9}{'p95 ms':>9}{'evals':>9}{'gap med%':>10}{'gap p95%':>10}{'gap max%':>10}{'<=1%':>9}{'valid':>7}")
     for k in optimizers:

@@ -13,8 +13,17 @@ from hri_pipeline.optimization.base import (
 )
 
 
+def reflect_into_unit(Y: np.ndarray) -> np.ndarray:
+    """Periodic reflection (a triangle wave) of unbounded points into ``[0, 1]``."""
+    Y = np.mod(Y, 2.0)
+    return np.where(Y > 1.0, 2.0 - Y, Y)
+
+
 class CMAESOptimizer(BaseOptimizer):
-    """CMA-ES on the unit cube of the free parameters (``cma``'s BoundTransform).
+    """CMA-ES on the unit cube of the free parameters.
+
+    cma runs unbounded; samples are reflected into the cube (vectorised, unlike cma's
+    per-sample BoundTransform, which costs more than the objective here).
 
     Flat-fitness and function-value stops are off (piecewise-flat objectives); a run ends
     at ``tolx``, after ``patience`` iterations without improvement by ``tol``, or when
@@ -54,8 +63,7 @@ class CMAESOptimizer(BaseOptimizer):
         import cma  # lazy: importing cma takes about a second
 
         d = evaluate.n_free
-        dim = max(d, 2)  # cma cannot bound a 1-D problem: add an ignored coordinate
-        popsize = self.popsize or int(4 + 3 * np.log(dim))
+        popsize = self.popsize or int(4 + 3 * np.log(d))
         n_iterations = 0
         restart = 0
         while restart <= self.n_restarts or evaluate.best_x is None:
@@ -63,7 +71,6 @@ class CMAESOptimizer(BaseOptimizer):
             if budget <= 0:
                 break
             options = {
-                "bounds": [0.0, 1.0],
                 "popsize": max(2, int(round(popsize * self.popsize_factor**restart))),
                 "maxfevals": budget,
                 "tolx": self.tolx,
@@ -77,11 +84,11 @@ class CMAESOptimizer(BaseOptimizer):
                 "verb_log": 0,
                 "verb_disp": 0,
             }
-            es = cma.CMAEvolutionStrategy(rng.random(dim), self.sigma0, options)
+            es = cma.CMAEvolutionStrategy(rng.random(d), self.sigma0, options)
             stall = StallCounter(self.tol, self.patience)
             while not es.stop():
-                U = np.asarray(es.ask())
-                es.tell(list(U), evaluate.penalized(U[:, :d]).tolist())
+                Y = es.ask()
+                es.tell(Y, evaluate.penalized(reflect_into_unit(np.asarray(Y))).tolist())
                 n_iterations += 1
                 if stall.update(evaluate.best_fun) or evaluate.n_evaluations >= self.max_evaluations:
                     break
