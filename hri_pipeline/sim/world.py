@@ -44,7 +44,7 @@ class SimWorld:
             fixedTimeStep=self.dt_physics_s, deterministicOverlappingPairs=1
         )
         self.client.setGravity(0.0, 0.0, -gravity_mps2)
-        self.time_s = 0.0
+        self._physics_steps = 0
         self._baseline_state: int | None = None
         self._closed = False
 
@@ -57,14 +57,19 @@ class SimWorld:
     def dt_control_s(self) -> float:
         return 1.0 / self.control_hz
 
+    @property
+    def time_s(self) -> float:
+        """Simulated time since the last clock reset (counted in whole physics steps)."""
+        return self._physics_steps / self.physics_hz
+
     def reset_clock(self) -> None:
-        self.time_s = 0.0
+        self._physics_steps = 0
 
     # -- stepping --------------------------------------------------------------------------
     def step_physics(self) -> None:
         """Advance physics by one substep and the clock by ``dt_physics_s``."""
         self.client.stepSimulation()
-        self.time_s += self.dt_physics_s
+        self._physics_steps += 1
 
     def step_control(self, per_substep: SubstepCallback | None = None) -> None:
         """Advance one control period; ``per_substep(i)`` runs before each physics substep ``i``

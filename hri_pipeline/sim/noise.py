@@ -1,0 +1,103 @@
+"""Noise model of a real Pioneer I base: actuation noise, wheel slip, latency, sensing noise.
+
+Every random draw comes from the ``numpy.random.Generator`` passed in by the caller, so a
+seeded episode is reproducible. ``enabled=False`` gives an ideal, deterministic robot that
+never touches the generator.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields, replace
+from typing import Any, Mapping
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class BaseNoise:
+    """Noise levels; the defaults are a realistic but learnable proxy of the real robot.
+
+    Actuation noise is multiplicative on the commanded speeds, drawn per control tick. Wheel
+    slip is the fraction of the wheel speed that is lost, an AR(1) process per control tick
+    (mean ``slip_mean``, stationary std ``slip_std``, lag-1 correlation ``slip_corr``).
+    ``latency_ticks`` delays every command by whole control ticks. Sensing noise is white
+    Gaussian on the pose and speed the controller sees.
+    """
+
+    enabled: bool = True
+    v_rel_std: float = 0.03
+    omega_rel_std: float = 0.05
+    omega_abs_std_radps: float = 0.02
+    slip_mean: float = 0.02
+    slip_std: float = 0.015
+    slip_corr: float = 0.95
+    latency_ticks: int = 1
+    position_std_m: float = 0.01
+    heading_std_rad: float = 0.01
+    speed_std_mps: float = 0.01
+
+    def __post_init__(self) -> None:
+        if self.latency_ticks < 0:
+            raise ValueError("latency_ticks must be >= 0")
+        if not 0.0 <= self.slip_corr < 1.0:
+            raise ValueError("slip_corr must be in [0, 1)")
+
+    @classmethod
+    def from_config(cls, config: Mapping[str, Any] | "BaseNoise" | None) -> "BaseNoise":
+        """Build from a plain mapping (YAML); ``None`` gives the defaults."""
+        if config is None:
+            return cls()
+        if isinstance(config, cls):
+            return config
+        known = {f.name for f in fields(cls)}
+        unknown = set(config) - known
+        if unknown:
+            raise KeyError(f"unknown noise settings {sorted(unknown)}; known: {sorted(known)}")
+        return cls(**dict(config))
+
+    @classmethod
+    def off(cls) -> "BaseNoise":
+        """An ideal robot: no noise, no slip, no latency."""
+        return cls(enabled=False)
+
+    @property
+    def effective_latency_ticks(self) -> int:
+        return self.latency_ticks if self.enabled else 0
+
+    def with_overrides(self, **changes: Any) -> "BaseNoise":
+        return replace(self, **changes)
+
+    # -- draws (never called when disabled) ---------------------------------------------------
+    def initial_slip(self, rng: np.random.Generator) -> float:
+        if not self.enabled:
+            return 0.0
+        return float(self.slip_mean + self.slip_std * rng.standard_normal())
+
+    def next_slip(self, slip: float, rng: np.random.Generator) -> float:
+        if not self.enabled:
+            return 0.0
+        innovation = self.slip_std * np.sqrt(1.0 - self.slip_corr**2) * rng.standard_normal()
+        return float(self.slip_mean + self.slip_corr * (slip - self.slip_mean) + innovation)
+
+    def perturb_command(
+        self, v_mps: float, omega_radps: float, rng: np.random.Generator
+    ) -> tuple[float, float]:
+        if not self.enabled:
+            return v_mps, omega_radps
+        e_v, e_w, e_w_abs = rng.standard_normal(3)
+        v = v_mps * (1.0 + self.v_rel_std * e_v)
+        omega = omega_radps * (1.0 + self.omega_rel_std * e_w) + self.omega_abs_std_radps * e_w_abs
+        return float(v), float(omega)
+
+    def perturb_observation(
+        self, x_m: float, y_m: float, phi_rad: float, v_mps: float, rng: np.random.Generator
+    ) -> tuple[float, float, float, float]:
+        if not self.enabled:
+            return x_m, y_m, phi_rad, v_mps
+        e = rng.standard_normal(4)
+        return (
+            float(x_m + self.position_std_m * e[0]),
+            float(y_m + self.position_std_m * e[1]),
+            float(phi_rad + self.heading_std_rad * e[2]),
+            float(v_mps + self.speed_std_mps * e[3]),
+        )

@@ -1,0 +1,74 @@
+"""``approach_ball``: goto_pose to the pose behind the ball, failing on touching the ball.
+
+Parameters ``x, y, phi, v`` are the robot-centre start; ``x_g, y_g`` is the BALL position,
+``phi_g, v_g`` the heading and speed of arrival. The robot goal is the point behind the ball
+along ``phi_g`` at which the ball sits in the bar pocket with a gap of ``ball_gap_m``. The
+controller is goto_pose's, unaware of the ball: any robot-ball contact before the goal is
+reached fails the episode with cause ``collision``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Mapping
+
+import numpy as np
+
+from hri_pipeline.sim.soccer import SoccerWorld
+from hri_pipeline.skills.base import FAILURE_COLLISION, Outcome, check_params
+from hri_pipeline.skills.goto_pose import POSE_PARAMETERS, GotoPose, run_pose_episode
+from hri_pipeline.skills.pose_control import State
+
+
+def robot_goal_behind_ball(
+    ball_x: float, ball_y: float, phi_g: float, v_g: float, centre_to_ball_m: float
+) -> State:
+    """Robot-centre pose with the ball ``centre_to_ball_m`` ahead along ``phi_g``."""
+    return (
+        ball_x - centre_to_ball_m * math.cos(phi_g),
+        ball_y - centre_to_ball_m * math.sin(phi_g),
+        phi_g,
+        v_g,
+    )
+
+
+class ApproachBall:
+    """goto_pose towards the ball, with collision detection."""
+
+    name = "approach_ball"
+    parameter_names = POSE_PARAMETERS
+
+    def __init__(self, ball_gap_m: float = 0.03, goto_pose: GotoPose | None = None) -> None:
+        self.ball_gap_m = ball_gap_m
+        self.goto_pose = goto_pose if goto_pose is not None else GotoPose()
+
+    def robot_goal(self, world: SoccerWorld, params: Mapping[str, float]) -> State:
+        return robot_goal_behind_ball(
+            params["x_g"], params["y_g"], params["phi_g"], params["v_g"],
+            world.pocket_distance_m + self.ball_gap_m,
+        )
+
+    def reset_to(self, world: SoccerWorld, params: Mapping[str, float]) -> None:
+        check_params(self, params)
+        world.reset_episode()
+        world.set_ball(params["x_g"], params["y_g"])
+        world.set_robot_state(params["x"], params["y"], params["phi"], params["v"])
+
+    def execute(
+        self,
+        world: SoccerWorld,
+        params: Mapping[str, float],
+        rng: np.random.Generator,
+        record_trajectory: bool = False,
+    ) -> Outcome:
+        check_params(self, params)
+        return run_pose_episode(
+            world,
+            self.goto_pose.controller,
+            self.robot_goal(world, params),
+            rng,
+            self.goto_pose.timeout_s,
+            record_trajectory,
+            failure_check=lambda _world, touched: FAILURE_COLLISION if touched else None,
+            watch_ball=True,
+        )
