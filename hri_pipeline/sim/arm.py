@@ -60,6 +60,13 @@ class PowerCubeArmWorld(SimWorld):
     ``qdot_max_radps`` / ``qddot_max_radps2`` are the limits trajectories must respect;
     ``joint_range_rad`` is the commanded workspace, which must keep a stopping distance
     ``qdot_max^2 / (2 qddot_max)`` inside the URDF's hard limits (q1 +-2.9, q2 +-2.7 rad).
+
+    The defaults (limits 0.9 / 1.2 rad/s and 1.5 / 2.5 rad/s^2, proximal joint slower) give a
+    mean reach of ~2.8 s over random waypoints, the paper's 2.9 s. Disturbances are per joint
+    because the joints differ in sensitivity: with joint 1's torque held, joint 2 sees an
+    effective inertia of only ~0.005 kg m^2 (about 200 rad/s^2 per Nm), so 5 mNm on joint 2
+    disturbs about as much as 30 mNm on joint 1. ``noise=False`` gives an ideal arm that never
+    draws from the generator (friction still acts; it is deterministic).
     """
 
     def __init__(

@@ -2,7 +2,8 @@
 <!-- Two joints of an Amtec PowerCube arm as a planar (horizontal, SCARA-like) arm.
      Link 1: PR110-class module + 0.35 m aluminium tube, 2.0 kg; link 2: PR070-class module +
      0.30 m tube + pen, 1.2 kg. Inertias are slender rods about the centre of mass.
-     Hard limits are wider than the commanded joint range (see PowerCubeArmWorld). -->
+     Hard limits are wider than the commanded joint range (see PowerCubeArmWorld).
+     Joint velocity motors are switched off by the world; it drives the joints by torque. -->
 <robot name="powercube_2dof">
   <link name="base">
     <inertial>
