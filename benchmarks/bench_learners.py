@@ -31,7 +31,10 @@ from hri_pipeline.models.model_tree import M5ModelTree
 GOTO_FEATURES = ("dist", "angle_to", "angle_at", "v", "v_g")
 
 
-def synthetic_goto_pose(n: int, rng: np.random.Generator, noise_s: float = 0.25) -> pd.DataFrame:
+NOISE_S = 0.25
+
+
+def synthetic_goto_pose(n: int, rng: np.random.Generator, noise_s: float = NOISE_S) -> pd.DataFrame:
     """goToPose-like durations (mean ~6 s): driving, turning towards the goal, and a 3-segment
     piecewise-linear cost of the final approach angle that grows when the goal is close."""
     dist = rng.uniform(0.2, 6.0, n)
@@ -124,6 +127,8 @@ def run(args: argparse.Namespace) -> None:
     X_te = pd.DataFrame(X[te], columns=features)
     print(f"data: {'synthetic goToPose' if args.data is None else args.data}  train={len(tr)} test={len(te)} "
           f"features={features}  mean target={y[te].mean():.3f}")
+    if args.data is None:
+        print(f"noise floor (E|N(0, {NOISE_S})|): MAE {NOISE_S * np.sqrt(2 / np.pi):.3f}")
 
     results = [
         evaluate(name, learner, X_tr, y[tr], X_te, y[te], pd.DataFrame(X_big, columns=features))
