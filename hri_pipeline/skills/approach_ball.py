@@ -42,6 +42,10 @@ class ApproachBall:
         self.ball_gap_m = ball_gap_m
         self.goto_pose = goto_pose if goto_pose is not None else GotoPose()
 
+    def start_state(self, world: SoccerWorld) -> dict[str, float]:
+        """The robot-centre state ``x, y, phi, v`` as the world is now."""
+        return world.robot_state().as_dict()
+
     def robot_goal(self, world: SoccerWorld, params: Mapping[str, float]) -> State:
         return robot_goal_behind_ball(
             params["x_g"], params["y_g"], params["phi_g"], params["v_g"],

@@ -58,6 +58,10 @@ class DribbleBall:
             PoseTolerance(position_tolerance_m, heading_tolerance_rad, speed_tolerance_mps),
         )
 
+    def start_state(self, world: SoccerWorld) -> dict[str, float]:
+        """Ball position, robot heading and speed as the world is now."""
+        return _ball_state(world)
+
     def reset_to(self, world: SoccerWorld, params: Mapping[str, float]) -> None:
         """Robot heading ``phi`` at speed ``v`` with the ball at (x, y) in the bar."""
         check_params(self, params)
@@ -75,23 +79,32 @@ class DribbleBall:
         record_trajectory: bool = False,
     ) -> Outcome:
         check_params(self, params)
+        # a ball just short of the bar (the end of approach_ball) is captured: the hold pulls
+        # it in, and the loss threshold tightens to ball_lost_m once it has settled
+        limit_m = [self.ball_lost_m]
         if not world.ball_attached:
-            if world.ball_drift_m() > self.capture_m:
+            drift_m = world.ball_drift_m()
+            if drift_m > self.capture_m:
                 return Outcome(0.0, False, FAILURE_BALL_LOST, _ball_state(world))
             world.attach_ball(self.max_force_n)
+            limit_m[0] = max(self.ball_lost_m, drift_m + 0.02)
+
+        def check_ball(world_: SoccerWorld, _touched: bool) -> str | None:
+            drift_m = world_.ball_drift_m()
+            if drift_m <= self.ball_lost_m:
+                limit_m[0] = self.ball_lost_m
+            if drift_m > limit_m[0]:
+                world_.detach_ball()
+                return FAILURE_BALL_LOST
+            return None
+
         goal = robot_goal_behind_ball(
             params["x_g"], params["y_g"], params["phi_g"], params["v_g"], world.hold_distance_m
         )
         return run_pose_episode(
             world, self.controller, goal, rng, self.timeout_s, record_trajectory,
-            failure_check=self._check_ball, final_state=_ball_state,
+            failure_check=check_ball, final_state=_ball_state,
         )
-
-    def _check_ball(self, world: SoccerWorld, _touched: bool) -> str | None:
-        if world.ball_drift_m() > self.ball_lost_m:
-            world.detach_ball()
-            return FAILURE_BALL_LOST
-        return None
 
 
 def _ball_state(world: SoccerWorld) -> dict[str, float]:

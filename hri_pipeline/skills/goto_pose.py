@@ -112,6 +112,10 @@ class GotoPose:
             PoseTolerance(position_tolerance_m, heading_tolerance_rad, speed_tolerance_mps),
         )
 
+    def start_state(self, world: SoccerWorld) -> dict[str, float]:
+        """The robot-centre state ``x, y, phi, v`` as the world is now."""
+        return world.robot_state().as_dict()
+
     def reset_to(self, world: SoccerWorld, params: Mapping[str, float]) -> None:
         check_params(self, params)
         world.reset_episode()

@@ -1,0 +1,64 @@
+"""approach_ball: goal behind the ball, collision detection."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from hri_pipeline.sim.soccer import SoccerWorld
+from hri_pipeline.skills.approach_ball import ApproachBall
+from hri_pipeline.skills.base import FAILURE_COLLISION
+
+
+@pytest.fixture(scope="module")
+def world():
+    with SoccerWorld() as w:
+        yield w
+
+
+def params(x, y, phi, v, ball_x, ball_y, phi_g, v_g):
+    return dict(x=x, y=y, phi=phi, v=v, x_g=ball_x, y_g=ball_y, phi_g=phi_g, v_g=v_g)
+
+
+def test_robot_goal_is_behind_the_ball(world):
+    skill = ApproachBall(ball_gap_m=0.05)
+    gx, gy, gphi, gv = skill.robot_goal(world, params(0, 0, 0, 0, 2.0, 1.0, math.pi / 2, 0.2))
+    assert (gx, gy, gphi, gv) == pytest.approx((2.0, 1.0 - world.pocket_distance_m - 0.05, math.pi / 2, 0.2))
+
+
+def test_straight_behind_succeeds_with_ball_at_the_bar(world):
+    skill = ApproachBall()
+    p = params(-3.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    skill.reset_to(world, p)
+    out = skill.execute(world, p, np.random.default_rng(0))
+    assert out.success, out
+    bx, _ = world.ball_position()
+    assert bx == pytest.approx(0.0, abs=0.01)  # ball not pushed
+    assert bx - out.final_state["x"] < world.pocket_distance_m + skill.ball_gap_m + 0.15
+
+
+def test_in_front_facing_the_ball_with_opposite_heading_collides(world):
+    skill = ApproachBall()
+    p = params(2.0, 0.0, math.pi, 0.0, 0.0, 0.0, 0.0, 0.0)
+    skill.reset_to(world, p)
+    out = skill.execute(world, p, np.random.default_rng(0))
+    assert not out.success and out.failure == FAILURE_COLLISION
+    assert out.duration_s > 0.0
+
+
+def test_history_independent(world):
+    skill = ApproachBall()
+    a = params(2.0, 0.0, math.pi, 0.0, 0.0, 0.0, 0.0, 0.0)
+    b = params(-2.0, 1.0, 0.3, 0.5, 1.0, -1.0, -0.5, 0.1)
+    with SoccerWorld() as fresh:
+        skill.reset_to(fresh, b)
+        alone = skill.execute(fresh, b, np.random.default_rng(5))
+    skill.reset_to(world, a)
+    skill.execute(world, a, np.random.default_rng(1))  # leaves a pushed ball and contacts
+    skill.reset_to(world, b)
+    after = skill.execute(world, b, np.random.default_rng(5))
+    assert (after.duration_s, after.failure, after.final_state) == (
+        alone.duration_s, alone.failure, alone.final_state,
+    )
