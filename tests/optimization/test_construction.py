@@ -73,3 +73,18 @@ def test_package_does_not_import_heavy_or_foreign_modules() -> None:
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"
+
+
+def test_genetic_single_population_and_islands_agree_on_sphere() -> None:
+    b = Bounds(np.full(3, -3.0), np.full(3, 3.0))
+    f = lambda X: np.sum((X - 0.5) ** 2, axis=1)  # noqa: E731
+    for kwargs in ({"n_islands": 1}, {"n_islands": 3, "population_size": 60, "migration_interval": 5}):
+        r = GeneticOptimizer(**kwargs).minimize(f, b, np.random.default_rng(3))
+        assert r.fun < 1e-3, kwargs
+
+
+def test_cmaes_reflection_maps_any_real_into_the_cube() -> None:
+    from hri_pipeline.optimization.cmaes import reflect_into_unit
+
+    y = np.array([-2.3, -0.2, 0.0, 0.4, 1.0, 1.3, 2.0, 7.9])
+    np.testing.assert_allclose(reflect_into_unit(y), [0.3, 0.2, 0.0, 0.4, 1.0, 0.7, 0.0, 0.1], atol=1e-12)
