@@ -31,7 +31,9 @@ class CMAESOptimizer(BaseOptimizer):
     at random points with the population multiplied by ``popsize_factor`` each time.
     While nothing valid has been found, a run gives up after ``patience`` iterations and
     another starts elsewhere (not counted in ``n_restarts``), until the budget is spent.
-    ``popsize=0`` means cma's default ``4 + 3 ln n``. Sampling uses the passed rng only.
+    ``popsize=0`` means cma's default ``4 + 3 ln n``; the default 48 is larger, which costs
+    fewer objective calls and copes better with flat pieces and INVALID regions.
+    Sampling uses the passed rng only.
     """
 
     name = "cmaes"
@@ -39,9 +41,9 @@ class CMAESOptimizer(BaseOptimizer):
     def __init__(
         self,
         sigma0: float = 0.3,
-        popsize: int = 0,
-        max_evaluations: int = 3000,
-        n_restarts: int = 1,
+        popsize: int = 48,
+        max_evaluations: int = 5000,
+        n_restarts: int = 0,
         popsize_factor: float = 2.0,
         tolx: float = 1e-6,
         patience: int = 40,

@@ -44,7 +44,7 @@ class GeneticOptimizer(BaseOptimizer):
         mutation_decay: float = 0.95,
         min_mutation_scale: float = 0.002,
         n_elite: int = 2,
-        patience: int = 25,
+        patience: int = 15,
         tol: float = 1e-6,
     ) -> None:
         n = type(self).__name__

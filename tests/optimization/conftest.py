@@ -12,11 +12,11 @@ from hri_pipeline.optimization import (
     RandomSearchOptimizer,
 )
 
-# Defaults, except where a default would make the suite slow (cma's import dominates CMA-ES).
+# Defaults, except where a coarse default would fail the test tolerances.
 STOCHASTIC = {
     "genetic": lambda: GeneticOptimizer(),
     "differential_evolution": lambda: DifferentialEvolutionOptimizer(),
-    "cmaes": lambda: CMAESOptimizer(max_evaluations=2000),
+    "cmaes": lambda: CMAESOptimizer(),
 }
 ALL = {
     **STOCHASTIC,
