@@ -11,8 +11,8 @@ n_train: 1100           # paper Table I (PowerCube): 1100 episodes
 sampler:                # joint space (rad, rad/s)
   q1: {low: -2.0, high: 2.0}
   q2: {low: -1.8, high: 1.8}
-  qd1: {low: -0.45, high: 0.45}
-  qd2: {low: -0.6, high: 0.6}
+  qd1: {low: -0.9, high: 0.9}     # the joint speed limits: refinement may choose any of them
+  qd2: {low: -1.2, high: 1.2}
   q1_g: {like: q1}
   q2_g: {like: q2}
   qd1_g: {like: qd1}

@@ -6,4 +6,5 @@ learning_rate: 0.05
 num_leaves: 15
 min_child_samples: 10
 verbose: -1
+n_jobs: 1
 random_state: ${seed}

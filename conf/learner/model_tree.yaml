@@ -1,5 +1,6 @@
 # M5'-style model tree: linear models in the leaves, pruning and smoothing (the paper's learner).
-_target_: hri_pipeline.models.model_tree.M5ModelTree
+_target_: hri_pipeline.models.M5ModelTree
+split_criterion: best_linear   # M5's SDR split or the residual-SDR split, whichever fits better (see models/)
 min_samples_split: 8
 min_samples_leaf: 4
 min_sd_fraction: 0.05

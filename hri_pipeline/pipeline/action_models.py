@@ -45,10 +45,20 @@ class TrainedModel:
     metrics: Mapping[str, float]
     reused: bool
 
-    def predict(self, columns: Mapping[str, np.ndarray]) -> np.ndarray:
-        """Predicted duration for parameter columns (vectorised)."""
-        X = pd.DataFrame(self.features.transform(columns), columns=list(self.features.names))
-        return np.asarray(self.model.predict(X), dtype=float)
+    def predictor(self, features: Any | None = None) -> "DurationPredictor":
+        """A picklable callable: parameter columns -> predicted duration (vectorised)."""
+        return DurationPredictor(self.model, features or self.features)
+
+
+@dataclass(frozen=True)
+class DurationPredictor:
+    """Parameter columns -> predicted durations, through a feature space and a fitted model."""
+
+    model: Any
+    features: Any
+
+    def __call__(self, columns: Mapping[str, np.ndarray]) -> np.ndarray:
+        return np.asarray(self.model.predict(self.features.transform(columns)), dtype=float)
 
 
 def _hash(payload: Mapping[str, Any]) -> str:
@@ -152,7 +162,7 @@ def _log_model_figures(ctx: RunContext, spec: ActionSpec, model: Any, features: 
     plots.close(figure)
     rows = successful(test)
     observed = rows["duration_s"].to_numpy(float)
-    predicted = np.asarray(model.predict(pd.DataFrame(features.transform(rows), columns=names)), dtype=float)
+    predicted = np.asarray(model.predict(features.transform(rows)), dtype=float)
     figure = plots.predicted_vs_observed(observed, predicted, f"{spec.name}: test MAE {score.mae_s:.3f} s")
     ctx.tracker.log_figure(figure, f"figures/{spec.name}_predicted_vs_observed.png")
     plots.close(figure)

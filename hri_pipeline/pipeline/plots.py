@@ -23,7 +23,7 @@ def prediction_over_feature(
     values = np.linspace(low, high, 721)
     frame = pd.DataFrame({name: np.full(values.shape, float(fixed.get(name, 0.0))) for name in feature_names})
     frame[vary] = values
-    predicted = np.asarray(model.predict(frame[list(feature_names)]), dtype=float)
+    predicted = np.asarray(model.predict(frame[list(feature_names)].to_numpy()), dtype=float)
     is_angle = vary.startswith("angle") or vary.endswith("_rad")
     figure = plt.figure(figsize=(10, 4.2) if is_angle else (6, 4.2))
     axis = figure.add_subplot(1, 2 if is_angle else 1, 1)

@@ -15,6 +15,7 @@ from hri_pipeline.pipeline.errors import ConfigError, PipelineError
 
 SCENARIO_KINDS = {
     "action_models": "hri_pipeline.pipeline.scenarios.action_models",
+    "refinement": "hri_pipeline.pipeline.scenarios.refinement",
 }
 
 

@@ -1,5 +1,8 @@
 """Training action models: fit a learner on n episodes, score it on a separate test set.
 
+Learners are fitted on plain feature arrays (columns in the feature space's ``names`` order),
+so prediction inside the optimiser's loop needs no DataFrame.
+
 Duration models learn from successful episodes only (a failed execution has no meaningful
 duration); failure models learn the success flag from all episodes.
 """
@@ -14,6 +17,7 @@ import pandas as pd
 from sklearn.base import clone
 
 from hri_pipeline.features.base import FeatureSpace
+from hri_pipeline.models import check_predictions
 
 
 @dataclass(frozen=True)
@@ -34,30 +38,19 @@ def successful(frame: pd.DataFrame) -> pd.DataFrame:
     return frame[frame["success"].astype(bool)]
 
 
-def check_finite_predictions(predictions: np.ndarray, learner: Any) -> np.ndarray:
-    """A learner that predicts NaN/inf is broken: say which one, do not average it away."""
-    predictions = np.asarray(predictions, dtype=float)
-    if not np.all(np.isfinite(predictions)):
-        bad = int(np.sum(~np.isfinite(predictions)))
-        raise ValueError(f"learner {type(learner).__name__} predicted {bad} non-finite values")
-    return predictions
-
-
 def fit_duration_model(learner: Any, features: FeatureSpace, train: pd.DataFrame, target: str = "duration_s") -> Any:
     """A fitted clone of ``learner`` on the successful episodes of ``train``."""
     rows = successful(train)
     if len(rows) < 2:
         raise ValueError(f"only {len(rows)} successful training episodes: cannot fit a duration model")
-    X = pd.DataFrame(features.transform(rows), columns=list(features.names))
-    return clone(learner).fit(X, rows[target].to_numpy(float))
+    return clone(learner).fit(features.transform(rows), rows[target].to_numpy(float))
 
 
 def score_duration_model(model: Any, features: FeatureSpace, test: pd.DataFrame, n_train: int, target: str = "duration_s") -> DurationScore:
     rows = successful(test)
     if len(rows) == 0:
         raise ValueError("no successful test episodes: cannot score a duration model")
-    X = pd.DataFrame(features.transform(rows), columns=list(features.names))
-    predicted = check_finite_predictions(model.predict(X), model)
+    predicted = check_predictions(model.predict(features.transform(rows)), type(model).__name__)
     observed = rows[target].to_numpy(float)
     return DurationScore(n_train, len(rows), float(observed.mean()), float(np.mean(np.abs(predicted - observed))))
 

@@ -66,3 +66,12 @@ def test_joint_features_sign_velocities_along_motion():
 def test_raw_features_pass_parameters_through():
     out = RawFeatures(["x", "v"]).transform(columns(**BASE))
     np.testing.assert_allclose(out, [[0.0, 0.2]])
+
+
+def test_joint_features_with_squared_velocities():
+    c = columns(q1=0.0, q2=1.0, qd1=0.3, qd2=-0.5, q1_g=1.0, q2_g=0.0, qd1_g=0.2, qd2_g=-0.2)
+    f = JointFeatures(2, squared_velocities=True)
+    out = dict(zip(f.names, f.transform(c)[0]))
+    assert len(f.names) == 10
+    assert out["qd1_sq"] == pytest.approx(0.09) and out["qd2_g_sq"] == pytest.approx(0.04)
+    assert out["qd2"] == pytest.approx(0.5)  # moving towards the goal

@@ -5,7 +5,6 @@ from sklearn.tree import DecisionTreeRegressor
 
 from hri_pipeline.features import RawFeatures
 from hri_pipeline.pipeline.training import (
-    check_finite_predictions,
     curve_sizes,
     fit_duration_model,
     has_stabilised,
@@ -45,6 +44,13 @@ def test_stabilisation_criterion():
     assert has_stabilised([1.0, 0.6, 0.59, 0.588], tolerance=0.05, patience=2)
 
 
-def test_nan_predictions_are_reported_with_the_learner():
-    with pytest.raises(ValueError, match="DecisionTreeRegressor predicted 1 non-finite"):
-        check_finite_predictions(np.array([1.0, np.nan]), DecisionTreeRegressor())
+def test_nan_from_a_learner_is_reported_with_its_name():
+    class NaNLearner(DecisionTreeRegressor):
+        def predict(self, X, check_input=True):
+            out = super().predict(X, check_input)
+            out[0] = np.nan
+            return out
+
+    model = fit_duration_model(NaNLearner(), RawFeatures(["a"]), frame(50, 4))
+    with pytest.raises(ValueError, match="NaNLearner"):
+        score_duration_model(model, RawFeatures(["a"]), frame(20, 5), n_train=50)

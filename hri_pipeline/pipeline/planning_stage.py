@@ -1,0 +1,88 @@
+"""The ``plan`` stage: PDDL problem + belief state -> plan, causal links, instantiated skills."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Mapping
+
+from hydra.utils import get_class
+
+from hri_pipeline.pipeline.context import RunContext
+from hri_pipeline.pipeline.errors import PipelineError
+from hri_pipeline.planning import (
+    CausalStructure,
+    InstantiatedPlan,
+    PlanningError,
+    PlanResult,
+    UnsolvableProblemError,
+    derive_causal_links,
+    format_plan,
+    instantiate,
+    load_bindings,
+    plan_problem,
+)
+
+PROJECT_ROOT = Path(__file__).resolve().parents[2]
+
+
+class PlanStageError(PipelineError):
+    """Planning failed: the message names the file or field."""
+
+    exit_code = 3
+
+
+class UnsolvableError(PlanStageError):
+    exit_code = 5
+
+
+def project_path(path: str) -> Path:
+    """A path from a scenario file: as given if it exists, else relative to the project root."""
+    candidate = Path(path)
+    if candidate.is_absolute() or candidate.exists():
+        return candidate
+    return PROJECT_ROOT / candidate
+
+
+@dataclass(frozen=True)
+class PlannedTask:
+    result: PlanResult
+    links: CausalStructure
+    plan: InstantiatedPlan
+
+    def describe(self) -> str:
+        return f"{format_plan(self.result, self.links)}\n\nInstantiated (Fig. 8):\n{self.plan.format()}"
+
+
+def skill_parameters(ctx: RunContext) -> dict[str, tuple[str, ...]]:
+    """Skill name -> its ordered continuous parameters (class attributes; nothing is built)."""
+    return {
+        name: tuple(get_class(spec.collection.skill["_target_"]).parameter_names)
+        for name, spec in ctx.actions.items()
+    }
+
+
+def plan_task(ctx: RunContext, belief: Mapping[str, float]) -> PlannedTask:
+    """Plan the scenario's PDDL problem and instantiate it for ``belief``."""
+    pddl = ctx.scenario_settings.get("pddl")
+    if not pddl:
+        raise PlanStageError(f"scenario {ctx.scenario!r} has no `pddl:` section (domain, problem, bindings)")
+    try:
+        result = plan_problem(str(project_path(pddl["domain"])), str(project_path(pddl["problem"])), planner=ctx.planner)
+        links = derive_causal_links(result)
+        plan = instantiate(result, load_bindings(str(project_path(pddl["bindings"]))), belief, skill_parameters(ctx))
+    except UnsolvableProblemError as error:
+        raise UnsolvableError(str(error)) from error
+    except PlanningError as error:
+        raise PlanStageError(str(error)) from error
+    return PlannedTask(result, links, plan)
+
+
+def run_plan_stage(ctx: RunContext, belief: Mapping[str, float]) -> PlannedTask:
+    """Print and log the plan with causal links (Fig. 7) and the instantiated sequence (Fig. 8)."""
+    task = plan_task(ctx, belief)
+    text = task.describe()
+    print(text)
+    ctx.tracker.log_text(text, "plan/plan.txt")
+    ctx.tracker.log_metrics({"plan/n_steps": len(task.plan.steps), "plan/n_free_parameters": len(task.plan.free_parameters)})
+    return task

@@ -1,0 +1,135 @@
+"""Subgoal refinement (paper Sec. IV): choose free action parameters by minimising the summed
+predicted duration of the action chain.
+
+A ``ChainObjective`` is vectorised over candidate vectors of the plan's free parameters: each
+step's parameters come from the instantiated plan (bound values, shared free parameters), the
+step that is about to run may have its start overridden by the observed state, and each
+selected step's duration model predicts its cost. A validity check per step (a failure model)
+turns points into INVALID (``inf``), the paper's mechanism for subgoal assertion.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Any, Callable, Mapping, Sequence
+
+import numpy as np
+
+from hri_pipeline.optimization import Bounds, OptimizeResult
+from hri_pipeline.planning import InstantiatedPlan
+
+Predictor = Callable[[Mapping[str, np.ndarray]], np.ndarray]
+"""Parameter columns -> predicted duration per row (a TrainedModel's ``predict``)."""
+
+Validity = Callable[[Mapping[str, np.ndarray]], np.ndarray]
+"""Parameter columns -> boolean mask, True where the step is predicted to succeed."""
+
+MODES = ("greedy", "refined", "chain")
+
+
+def window(mode: str, step: int, n_steps: int) -> tuple[int, ...]:
+    """The steps whose predicted durations are summed when optimising at ``step``:
+    greedy = the current action only, refined = current and next, chain = all remaining."""
+    if mode == "greedy":
+        return (step,)
+    if mode == "refined":
+        return tuple(range(step, min(step + 2, n_steps)))
+    if mode == "chain":
+        return tuple(range(step, n_steps))
+    raise ValueError(f"refinement mode must be one of {MODES}, got {mode!r}")
+
+
+@dataclass(frozen=True)
+class ChainObjective:
+    """Summed predicted duration of ``steps`` of ``plan`` for (n, d) free-parameter arrays."""
+
+    plan: InstantiatedPlan
+    predictors: Mapping[str, Predictor]
+    steps: tuple[int, ...]
+    start_overrides: Mapping[int, Mapping[str, float]] = field(default_factory=dict)
+    validity: Mapping[str, Validity] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        missing = sorted({self.plan.steps[k].skill for k in self.steps} - set(self.predictors))
+        if missing:
+            raise KeyError(f"no duration model for skills {missing} of the plan")
+
+    def step_columns(self, X: np.ndarray) -> list[dict[str, np.ndarray]]:
+        per_step = self.plan.parameters_for_batch(np.atleast_2d(X))
+        for k, override in self.start_overrides.items():
+            for name, value in override.items():
+                per_step[k][name] = np.full(len(X), float(value))
+        return per_step
+
+    def per_step(self, X: np.ndarray) -> np.ndarray:
+        """(n, len(steps)) predicted durations; INVALID steps are ``inf``."""
+        columns = self.step_columns(X)
+        out = np.empty((len(X), len(self.steps)))
+        for j, k in enumerate(self.steps):
+            skill = self.plan.steps[k].skill
+            predicted = np.asarray(self.predictors[skill](columns[k]), dtype=float)
+            if not np.all(np.isfinite(predicted)):
+                raise ValueError(f"duration model of {skill!r} predicted non-finite values")
+            if skill in self.validity:
+                predicted = np.where(self.validity[skill](columns[k]), predicted, np.inf)
+            out[:, j] = predicted
+        return out
+
+    def __call__(self, X: np.ndarray) -> np.ndarray:
+        return self.per_step(np.atleast_2d(X)).sum(axis=1)
+
+
+@dataclass(frozen=True)
+class Refinement:
+    """The optimiser's choice at one step of execution."""
+
+    step: int
+    mode: str
+    values: np.ndarray
+    predicted_s: np.ndarray
+    wall_time_s: float
+    result: OptimizeResult | None
+
+
+def bounds_with_fixed(plan: InstantiatedPlan, fixed: Mapping[str, float]) -> Bounds:
+    """The plan's free-parameter box with already executed subgoals pinned (zero width)."""
+    low, high = plan.bounds
+    low, high = low.copy(), high.copy()
+    for j, name in enumerate(plan.free_names):
+        if name in fixed:
+            low[j] = high[j] = fixed[name]
+    return Bounds(low, high, plan.free_names)
+
+
+def relevant_free(plan: InstantiatedPlan, steps: Sequence[int]) -> set[str]:
+    return {name for k in steps for name in plan.steps[k].free.values()}
+
+
+def refine_step(
+    plan: InstantiatedPlan,
+    predictors: Mapping[str, Predictor],
+    step: int,
+    mode: str,
+    optimizer: Any,
+    rng: np.random.Generator,
+    fixed: Mapping[str, float],
+    start_override: Mapping[str, float] | None = None,
+    validity: Mapping[str, Validity] | None = None,
+) -> Refinement:
+    """Optimise the free parameters that matter for the window of ``step``; others keep the
+    midpoint of their range (they are refined when their own step comes)."""
+    steps = window(mode, step, len(plan.steps))
+    objective = ChainObjective(plan, predictors, steps, {step: dict(start_override or {})}, dict(validity or {}))
+    bounds = bounds_with_fixed(plan, fixed)
+    wanted = relevant_free(plan, steps) - set(fixed)
+    mid = (bounds.low + bounds.high) / 2.0
+    if not wanted:
+        return Refinement(step, mode, mid, objective.per_step(mid[None, :])[0], 0.0, None)
+    low = np.where([n in wanted for n in plan.free_names], bounds.low, mid)
+    high = np.where([n in wanted for n in plan.free_names], bounds.high, mid)
+    started = time.perf_counter()
+    result = optimizer.minimize(objective, Bounds(low, high, plan.free_names), rng)
+    wall = time.perf_counter() - started
+    values = np.asarray(result.x, dtype=float)
+    return Refinement(step, mode, values, objective.per_step(values[None, :])[0], wall, result)
