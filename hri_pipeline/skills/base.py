@@ -75,6 +75,11 @@ class Skill(Protocol):
         """Run from the world's current state towards the goal in ``params``."""
         ...
 
+    def start_state(self, world: Any) -> dict[str, float]:
+        """The start-state parameters (e.g. ``x, y, phi, v``) as the world is now, in this
+        skill's own convention; plan execution feeds them to the duration model."""
+        ...
+
 
 def check_params(skill: Skill, params: Mapping[str, float]) -> None:
     """Raise ``KeyError`` naming the skill and the missing or non-finite parameters."""
