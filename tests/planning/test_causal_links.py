@@ -1,7 +1,9 @@
-"""Causal links (paper Fig. 7) on the soccer problem, hand-made plans and ten IPC domains."""
+"""Causal links (paper Fig. 7) on the soccer problem, hand-made plans and the vendored IPC domains."""
 
 from __future__ import annotations
 
+import re
+import tomllib
 from pathlib import Path
 
 import pytest
@@ -18,7 +20,10 @@ from hri_pipeline.planning import (
 from hri_pipeline.planning.plan import Atom, Literal, PlanStep
 
 IPC = Path(__file__).parent / "fixtures" / "ipc"
-IPC_DOMAINS = sorted(p.name for p in IPC.iterdir() if (p / "domain.pddl").exists())
+MANIFEST = tomllib.loads((IPC / "domains.toml").read_text())
+IPC_DOMAINS = sorted(MANIFEST["domains"])
+CLASSICAL = sorted(d for d, e in MANIFEST["domains"].items() if e["kind"] == "classical")
+KINDS = {"classical": "classical", "fond-determinised": "fond-det"}
 
 
 def test_soccer_links_print_like_vhpop(soccer_plan: PlanResult):
@@ -95,16 +100,44 @@ def _check_links(plan: PlanResult) -> None:
                 assert links.precedes(step.index, link.provider) or links.precedes(link.consumer, step.index)
 
 
-@pytest.mark.parametrize("domain", IPC_DOMAINS)
+def _param(domain: str):
+    entry = MANIFEST["domains"][domain]
+    marks = [pytest.mark.slow(reason=entry["slow"])] if "slow" in entry else []
+    return pytest.param(domain, marks=marks, id=f"{KINDS[entry['kind']]}-{domain}")
+
+
+@pytest.mark.parametrize("domain", [_param(d) for d in IPC_DOMAINS])
 def test_ipc_domain(domain: str):
-    plan = plan_problem(IPC / domain / "domain.pddl", IPC / domain / "p01.pddl")
-    assert plan.validated and plan.steps
+    entry = MANIFEST["domains"][domain]
+    planner = entry.get("planner", "pyperplan")
+    plan = plan_problem(IPC / domain / "domain.pddl", IPC / domain / entry["problem"], planner=planner)
+    assert plan.validated and plan.steps and plan.planner == planner
     _check_links(plan)
 
 
-def test_enough_ipc_domains():
-    assert len(IPC_DOMAINS) >= 10
-    assert (IPC / "LICENSE").exists() and (IPC / "README.md").exists()
+def _requirements(text: str) -> set[str]:
+    text = re.sub(r";[^\n]*", "", text).lower()
+    return {r for m in re.finditer(r"\(:requirements([^)]*)\)", text) for r in m.group(1).split()}
+
+
+def test_manifest_matches_fixtures():
+    dirs = sorted(p.name for p in IPC.iterdir() if (p / "domain.pddl").exists())
+    assert dirs == IPC_DOMAINS
+    for name, entry in MANIFEST["domains"].items():
+        assert entry["kind"] in KINDS, name
+        assert (IPC / name / entry["problem"]).exists(), name
+        assert (IPC / MANIFEST["sources"][entry["source"]]["licence"]).exists(), name
+
+
+def test_at_least_ten_classical_domains():
+    assert len(CLASSICAL) >= 10, CLASSICAL
+    assert (IPC / "README.md").exists()
+    for name in CLASSICAL:  # classical as shipped: no oneof, no FOND requirement, not determinised
+        text = (IPC / name / "domain.pddl").read_text().lower()
+        assert "oneof" not in re.sub(r";[^\n]*", "", text), name
+        assert ":non-deterministic" not in _requirements(text), name
+        assert "determinis" not in text, name
+        assert name in (IPC / "README.md").read_text(), name
 
 
 def test_kitchen_links(kitchen_plan: PlanResult):
