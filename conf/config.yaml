@@ -25,3 +25,6 @@ collection:
 hydra:
   job:
     chdir: false
+  job_logging:
+    root:
+      level: WARNING    # the planner logs every search step at INFO

@@ -3,6 +3,7 @@
 defaults:
   - /action@actions.goto_pose: goto_pose
   - /action@actions.dribble_ball: dribble_ball
+  - /action@actions.approach_ball: approach_ball
   - _self_
 
 name: pioneer
@@ -21,3 +22,9 @@ world:
   control_hz: 20.0
   noise:
     enabled: true
+actions:                # the skills drive within the robot's limits
+  goto_pose:
+    skill:
+      v_max_mps: ${robot.world.v_max_mps}
+      a_max_mps2: ${robot.world.a_max_mps2}
+      omega_max_radps: ${robot.world.omega_max_radps}

@@ -50,6 +50,7 @@ RULES = (
     Rule("collection.patience", int, 1),
     Rule("collection.tolerance", float, 0, exclusive_minimum=True),
     Rule("robot.actions.*.n_train", int, 1),
+    Rule("robot.actions.*.n_test", int, 1),
     Rule("robot.world.*_mps", float, 0, exclusive_minimum=True),
     Rule("robot.world.*_mps2", float, 0, exclusive_minimum=True),
     Rule("robot.world.*_radps", float, 0, exclusive_minimum=True),

@@ -20,11 +20,13 @@ class ActionSpec:
     n_train: int
     plot: Mapping[str, Any] = field(default_factory=dict)
     failure_model: bool = False
+    test_episodes: int | None = None
 
     @property
     def n_test(self) -> int:
-        """The paper's protocol: a separate test set of n/3 episodes."""
-        return max(1, math.ceil(self.n_train / 3))
+        """The separate test set: ``test_episodes`` when given (Table II: as many as for
+        training), else the paper's n/3 (Table I)."""
+        return self.test_episodes or max(1, math.ceil(self.n_train / 3))
 
 
 @dataclass(frozen=True)

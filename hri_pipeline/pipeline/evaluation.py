@@ -34,6 +34,18 @@ class ExecutionSetup:
     seed: int
 
 
+@dataclass(frozen=True)
+class EpisodeJob:
+    """One execution: an episode's plan in one mode (``baseline``: fixed free values;
+    ``setup``: the skill and parameters whose ``reset_to`` starts the episode)."""
+
+    episode: int
+    plan: InstantiatedPlan
+    mode: str
+    baseline: Mapping[str, float] | None = None
+    setup: tuple[str, Mapping[str, float]] | None = None
+
+
 def _rngs(seed: int, episode: int) -> tuple[np.random.Generator, np.random.Generator]:
     noise = np.random.default_rng(np.random.SeedSequence([seed, 7, episode]))
     optimizer = np.random.default_rng(np.random.SeedSequence([seed, 8, episode]))
@@ -41,23 +53,21 @@ def _rngs(seed: int, episode: int) -> tuple[np.random.Generator, np.random.Gener
 
 
 def run_episodes(
-    setup: ExecutionSetup,
-    jobs: Sequence[tuple[int, InstantiatedPlan, str, Mapping[str, float] | None]],
-    record_trajectory: bool = False,
+    setup: ExecutionSetup, jobs: Sequence[EpisodeJob], record_trajectory: bool = False
 ) -> list[tuple[int, str, ChainOutcome]]:
-    """Execute ``(episode, plan, mode, baseline values)`` jobs in one fresh world."""
+    """Execute jobs in one fresh world; ``(episode, mode, outcome)`` per job."""
     world = instantiate(dict(setup.world), _convert_="all")
     skills = {name: instantiate(dict(spec), _convert_="all") for name, spec in setup.skills.items()}
     optimizer = instantiate(dict(setup.optimizer), _convert_="all")
     out = []
     try:
-        for episode, plan, mode, baseline in jobs:
-            noise_rng, optimizer_rng = _rngs(setup.seed, episode)
+        for job in jobs:
+            noise_rng, optimizer_rng = _rngs(setup.seed, job.episode)
             outcome = execute_plan(
-                world, skills, plan, setup.predictors, mode, optimizer, noise_rng, optimizer_rng,
-                baseline=baseline, validity=setup.validity, record_trajectory=record_trajectory,
+                world, skills, job.plan, setup.predictors, job.mode, optimizer, noise_rng, optimizer_rng,
+                baseline=job.baseline, validity=setup.validity, record_trajectory=record_trajectory, setup=job.setup,
             )
-            out.append((episode, mode, outcome))
+            out.append((job.episode, job.mode, outcome))
     finally:
         world.close()
     return out
@@ -65,7 +75,7 @@ def run_episodes(
 
 def run_parallel(
     setup: ExecutionSetup,
-    jobs: Sequence[tuple[int, InstantiatedPlan, str, Mapping[str, float] | None]],
+    jobs: Sequence[EpisodeJob],
     workers: int,
     label: str,
     show_progress: bool,

@@ -51,7 +51,10 @@ class PlannedTask:
     plan: InstantiatedPlan
 
     def describe(self) -> str:
-        return f"{format_plan(self.result, self.links)}\n\nInstantiated (Fig. 8):\n{self.plan.format()}"
+        r = self.result
+        header = (f"Plan by {r.planner} ({r.status}, {1000 * r.wall_time_s:.0f} ms, "
+                  f"{'validated' if r.validated else 'NOT validated'}):")
+        return f"{header}\n{format_plan(r, self.links)}\n\nInstantiated (Fig. 8):\n{self.plan.format()}"
 
 
 def skill_parameters(ctx: RunContext) -> dict[str, tuple[str, ...]]:

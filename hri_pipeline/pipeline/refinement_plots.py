@@ -11,7 +11,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from hri_pipeline.pipeline.evaluation import ExecutionSetup, run_episodes  # noqa: E402
+from hri_pipeline.pipeline.evaluation import EpisodeJob, ExecutionSetup, run_episodes  # noqa: E402
 from hri_pipeline.pipeline.refinement import ChainObjective  # noqa: E402
 from hri_pipeline.planning import InstantiatedPlan  # noqa: E402
 
@@ -107,8 +107,8 @@ def log_scenario_figures(ctx, setup: ExecutionSetup, tasks, results, base_mode: 
     figure_spec = s.get("figures") or {}
     n_show = int(figure_spec.get("n_trajectories", 3))
     shown = list(range(min(n_show, len(tasks))))
-    recorded = run_episodes(setup, [(e, tasks[e], m, _baseline_of(results, e, m)) for e in shown for m in (base_mode, refined_mode)],
-                            record_trajectory=True)
+    jobs = [EpisodeJob(e, tasks[e], m, _baseline_of(results, e, m)) for e in shown for m in (base_mode, refined_mode)]
+    recorded = run_episodes(setup, jobs, record_trajectory=True)
     if s.get("tasks") == "letters":
         figure = letters_figure(recorded, [tasks[e] for e in shown], (base_mode, refined_mode))
         ctx.tracker.log_figure(figure, "figures/letters_joint_space.png")

@@ -16,6 +16,7 @@ from hri_pipeline.pipeline.errors import ConfigError, PipelineError
 SCENARIO_KINDS = {
     "action_models": "hri_pipeline.pipeline.scenarios.action_models",
     "refinement": "hri_pipeline.pipeline.scenarios.refinement",
+    "assertion": "hri_pipeline.pipeline.scenarios.assertion",
 }
 
 

@@ -75,3 +75,18 @@ def test_joint_features_with_squared_velocities():
     assert len(f.names) == 10
     assert out["qd1_sq"] == pytest.approx(0.09) and out["qd2_g_sq"] == pytest.approx(0.04)
     assert out["qd2"] == pytest.approx(0.5)  # moving towards the goal
+
+
+def test_goal_frame_features_place_the_start_around_the_goal():
+    from hri_pipeline.features import GoalFrameFeatures
+
+    behind = columns(x=-2.0, y=0.0, phi=0.0, v=0.0, x_g=0.0, y_g=0.0, phi_g=0.0, v_g=0.1)
+    out = GoalFrameFeatures(mirror=False).transform(behind)[0]
+    np.testing.assert_allclose(out, [-2.0, 0.0, 0.0, 0.0, 0.1], atol=1e-12)
+    # goal heading +y: a start at +x is to the goal's right (negative y_rel)
+    side = columns(x=1.0, y=0.0, phi=np.pi / 2, v=0.0, x_g=0.0, y_g=0.0, phi_g=np.pi / 2, v_g=0.0)
+    x_rel, y_rel, phi_rel, _, _ = GoalFrameFeatures(mirror=False).transform(side)[0]
+    assert (x_rel, y_rel, phi_rel) == pytest.approx((0.0, -1.0, 0.0), abs=1e-12)
+    assert GoalFrameFeatures(mirror=True).transform(side)[0, 1] == pytest.approx(1.0)
+    offset = GoalFrameFeatures(goal_offset_m=0.5, mirror=False).transform(behind)[0]
+    assert offset[0] == pytest.approx(-1.5)

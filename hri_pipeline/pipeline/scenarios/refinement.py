@@ -18,7 +18,8 @@ from hydra.utils import instantiate
 from hri_pipeline.pipeline import refinement_plots
 from hri_pipeline.pipeline.action_models import ensure_duration_model
 from hri_pipeline.pipeline.context import RunContext
-from hri_pipeline.pipeline.evaluation import ExecutionSetup, outcomes_table, paired_comparison, run_parallel
+from hri_pipeline.pipeline.failure_models import ensure_failure_model
+from hri_pipeline.pipeline.evaluation import EpisodeJob, ExecutionSetup, outcomes_table, paired_comparison, run_parallel
 from hri_pipeline.pipeline.planning_stage import plan_task, project_path, run_plan_stage, skill_parameters
 from hri_pipeline.pipeline.tasks import letter_plan, letter_waypoints, sample_beliefs
 from hri_pipeline.planning import InstantiatedPlan, instantiate as instantiate_plan, load_bindings
@@ -62,14 +63,14 @@ def baseline_values(plan: InstantiatedPlan, value: float) -> dict[str, float]:
     return {name: float(np.clip(value, f.low, f.high)) for name, f in zip(plan.free_names, plan.free_parameters)}
 
 
-def oracle_jobs(tasks: Sequence[InstantiatedPlan], n_episodes: int, points: int) -> list[tuple[int, InstantiatedPlan, str, dict]]:
+def oracle_jobs(tasks: Sequence[InstantiatedPlan], n_episodes: int, points: int) -> list[EpisodeJob]:
     """Brute force: every grid combination of the free parameters, executed as fixed values."""
     jobs = []
     for episode, plan in enumerate(tasks[:n_episodes]):
         low, high = plan.bounds
         axes = [np.linspace(lo, hi, points) for lo, hi in zip(low, high)]
         for combo in itertools.product(*axes):
-            jobs.append((episode, plan, "baseline", dict(zip(plan.free_names, map(float, combo)))))
+            jobs.append(EpisodeJob(episode, plan, "baseline", dict(zip(plan.free_names, map(float, combo)))))
     return jobs
 
 
@@ -89,15 +90,15 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
         skills={name: ctx.action(name).collection.skill for name in skills},
         optimizer=ctx.optimizer,
         predictors=predictors,
-        validity={},
+        validity={name: ensure_failure_model(ctx, ctx.action(name)).predictor for name in s.get("failure_models") or []},
         seed=ctx.seed,
     )
     base_mode, refined_mode = str(s.get("baseline_mode", "greedy")), str(s.get("refined_mode", "refined"))
     value = float(s.get("baseline_value", 0.0))
     jobs = []
     for episode, plan in enumerate(tasks):
-        jobs.append((episode, plan, base_mode, baseline_values(plan, value) if base_mode == "baseline" else None))
-        jobs.append((episode, plan, refined_mode, None))
+        jobs.append(EpisodeJob(episode, plan, base_mode, baseline_values(plan, value) if base_mode == "baseline" else None))
+        jobs.append(EpisodeJob(episode, plan, refined_mode))
     results = run_parallel(setup, jobs, ctx.workers, f"evaluate {ctx.scenario}", ctx.show_progress)
     table = outcomes_table(results)
     comparison = paired_comparison(table, base_mode, refined_mode)

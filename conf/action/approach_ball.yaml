@@ -1,0 +1,27 @@
+# approachBall: goto_pose towards the pose behind the ball (x_g, y_g is the BALL position,
+# phi_g / v_g the heading and speed of arrival). goto_pose knows nothing of the ball: touching
+# it before the goal pose is reached is a failure (collision), predicted by a failure model.
+defaults:
+  - /features@features: goal_frame
+  - _self_
+
+name: approach_ball
+failure_model: true     # a classifier of success, not a duration model, is learned for it
+skill:
+  _target_: hri_pipeline.skills.approach_ball.ApproachBall
+  ball_gap_m: 0.03
+n_train: 1000           # paper Table II: 1000 training episodes ...
+n_test: 1000            # ... and another 1000 to test
+features:
+  goal_offset_m: 0.406  # pocket distance (0.376 m) + ball_gap_m: the robot's target behind the ball
+plot:                   # paper Fig. 6: predicted Fail/Success regions around the goal pose
+  extent_m: 3.0
+sampler:
+  x: {low: -4.5, high: 4.5}
+  y: {low: -2.5, high: 2.5}
+  phi: {low: -3.14159, high: 3.14159}
+  v: {low: 0.0, high: 0.5}
+  x_g: {low: -3.5, high: 3.5}
+  y_g: {low: -2.0, high: 2.0}
+  phi_g: {low: -3.14159, high: 3.14159}
+  v_g: {low: 0.0, high: 0.3}

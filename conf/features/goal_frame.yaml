@@ -1,0 +1,4 @@
+# Failure prediction: the start pose in the frame of the goal (paper Fig. 6).
+_target_: hri_pipeline.features.GoalFrameFeatures
+goal_offset_m: 0.0
+mirror: true

@@ -1,0 +1,87 @@
+"""Subgoal assertion (paper Sec. V): when a step's failure model predicts failure, insert a
+subgoal before it, from which the step is predicted to succeed.
+
+The inserted step runs ``subgoal_skill`` (``goto_pose``) from the failing step's start to a new
+free subgoal; the failing step then starts at that subgoal. Subgoal refinement later chooses
+the subgoal, with the failing step's duration INVALID wherever its failure model still
+predicts failure (the ``validity`` of the refinement objective).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Mapping, Sequence
+
+import numpy as np
+
+from hri_pipeline.pipeline.refinement import Validity
+from hri_pipeline.planning import FreeParameter, InstantiatedPlan, InstantiatedStep, StepParameter
+
+
+@dataclass(frozen=True)
+class SubgoalSpec:
+    """How to build an asserted subgoal: the skill that reaches it, which of its parameters
+    are the subgoal (goal side) and which start parameters of the failing step it replaces,
+    and the ranges of the subgoal's free parameters (keyed by the start-parameter names)."""
+
+    skill: str
+    goal_parameters: tuple[str, ...]
+    start_parameters: tuple[str, ...]
+    ranges: Mapping[str, tuple[float, float]]
+
+    def __post_init__(self) -> None:
+        if len(self.goal_parameters) != len(self.start_parameters):
+            raise ValueError("subgoal goal_parameters and start_parameters must pair up one to one")
+        missing = [p for p in self.start_parameters if p not in self.ranges]
+        if missing:
+            raise KeyError(f"assertion.ranges has no range for subgoal parameters {missing}")
+
+
+def predicted_to_fail(plan: InstantiatedPlan, step: int, failure: Validity, values: np.ndarray) -> bool:
+    """The failure model's verdict on ``step`` with the free parameters at ``values``."""
+    columns = {k: np.asarray(v)[None] if np.ndim(v) == 0 else v for k, v in plan.parameters_for_batch(values[None, :])[step].items()}
+    return not bool(failure(columns)[0])
+
+
+def insert_subgoal(plan: InstantiatedPlan, step: int, spec: SubgoalSpec, skill_parameters: Sequence[str]) -> InstantiatedPlan:
+    """A new plan with ``spec.skill`` inserted before ``step`` (which then starts at the subgoal)."""
+    failing = plan.steps[step]
+    prefix = f"subgoal{step}"
+    free = tuple(FreeParameter(f"{prefix}.{p}", *map(float, spec.ranges[p])) for p in spec.start_parameters)
+    subgoal_ref = {p: f"{prefix}.{p}" for p in spec.start_parameters}
+    start_of_failing = {p.name: p for p in failing.parameters if p.name in spec.start_parameters}
+    goal_of_inserted = dict(zip(spec.goal_parameters, spec.start_parameters))
+    inserted_params = []
+    for name in skill_parameters:
+        if name in goal_of_inserted:
+            inserted_params.append(StepParameter(name, free=subgoal_ref[goal_of_inserted[name]]))
+        elif name in start_of_failing:
+            inserted_params.append(start_of_failing[name])
+        else:
+            raise KeyError(f"subgoal skill {spec.skill!r} parameter {name!r} is neither a start of {failing.skill!r} nor a subgoal")
+    inserted = InstantiatedStep(step, spec.skill, spec.skill, (failing.args[0], prefix) if failing.args else (prefix,), tuple(inserted_params))
+    moved = InstantiatedStep(
+        step + 1, failing.skill, failing.action, ((prefix,) + failing.args[1:]) if failing.args else (prefix,),
+        tuple(StepParameter(p.name, free=subgoal_ref[p.name]) if p.name in subgoal_ref else p for p in failing.parameters),
+    )
+    later = tuple(InstantiatedStep(s.index + 1, s.skill, s.action, s.args, s.parameters) for s in plan.steps[step + 1 :])
+    return InstantiatedPlan(plan.steps[:step] + (inserted, moved) + later, plan.free_parameters + free, plan.causal_links)
+
+
+def assert_subgoals(
+    plan: InstantiatedPlan,
+    failure: Mapping[str, Validity],
+    spec: SubgoalSpec,
+    skill_parameters: Sequence[str],
+    values: np.ndarray | None = None,
+) -> tuple[InstantiatedPlan, tuple[int, ...]]:
+    """Insert a subgoal before every step whose failure model predicts failure; free
+    parameters are judged at ``values`` (default: the middle of their ranges). Steps of skills
+    without a failure model pass through unchanged. Returns the plan and the asserted steps
+    (indices in the original plan)."""
+    low, high = plan.bounds
+    x = (low + high) / 2.0 if values is None else np.asarray(values, dtype=float)
+    failing = [k for k, s in enumerate(plan.steps) if s.skill in failure and predicted_to_fail(plan, k, failure[s.skill], x)]
+    for offset, k in enumerate(failing):
+        plan = insert_subgoal(plan, k + offset, spec, skill_parameters)
+    return plan, tuple(failing)

@@ -1,0 +1,41 @@
+"""Fig. 11: ball approaches with their asserted subgoals, seen from above."""
+
+from __future__ import annotations
+
+from typing import Any, Sequence
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from hri_pipeline.pipeline.evaluation import EpisodeJob, ExecutionSetup, run_episodes  # noqa: E402
+
+
+def approaches_figure(setup: ExecutionSetup, jobs: Sequence[EpisodeJob], world: Any):
+    """Each asserted approach: start, ball, the refined subgoal and the executed path."""
+    recorded = run_episodes(setup, [EpisodeJob(j.episode, j.plan, "refined", None, j.setup) for j in jobs], record_trajectory=True)
+    figure, axis = plt.subplots(figsize=(8, 5))
+    colours = plt.cm.tab10(np.linspace(0, 1, 10))
+    for (episode, _, outcome), job, colour in zip(recorded, jobs, colours):
+        params = dict(job.setup[1])
+        for trajectory in outcome.trajectories:
+            if trajectory is not None and len(trajectory):
+                axis.plot(trajectory[:, 1], trajectory[:, 2], color=colour, lw=1.2)
+        axis.plot(params["x"], params["y"], "o", color=colour, ms=5)
+        axis.add_patch(plt.Circle((params["x_g"], params["y_g"]), 0.11, color="orange", zorder=3))
+        sub = {k.split(".", 1)[1]: v for k, v in outcome.free_values.items() if k.startswith("subgoal")}
+        if sub:
+            axis.arrow(sub["x"], sub["y"], 0.3 * np.cos(sub["phi"]), 0.3 * np.sin(sub["phi"]), width=0.03, color=colour)
+        axis.plot([], [], color=colour, label=f"episode {episode}: {'success' if outcome.success else outcome.steps[-1].failure}")
+    axis.set_aspect("equal")
+    axis.grid(alpha=0.3)
+    axis.legend(fontsize=7)
+    axis.set_title("asserted subgoals (arrows), start (dots), ball (orange)", fontsize=10)
+    figure.tight_layout()
+    return figure
+
+
+def close(figure) -> None:
+    plt.close(figure)

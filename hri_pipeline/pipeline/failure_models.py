@@ -1,0 +1,102 @@
+"""Failure prediction (paper Sec. II-C.2, Table II): a classifier of success learned from the
+robot's own executions, tracked and reused like the duration models."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Mapping
+
+import numpy as np
+import pandas as pd
+from hydra.utils import instantiate
+from sklearn.base import clone
+
+from hri_pipeline.models import rules_text
+from hri_pipeline.pipeline import failure_plots
+from hri_pipeline.pipeline.action_models import _hash, obtain_dataset, registered_name
+from hri_pipeline.pipeline.context import ActionSpec, RunContext
+
+
+@dataclass(frozen=True)
+class SuccessPredictor:
+    """Parameter columns -> True where the action is predicted to succeed (vectorised)."""
+
+    model: Any
+    features: Any
+
+    def __call__(self, columns: Mapping[str, np.ndarray]) -> np.ndarray:
+        return np.asarray(self.model.predict(self.features.transform(columns))).astype(bool)
+
+
+@dataclass(frozen=True)
+class TrainedClassifier:
+    action: str
+    model: Any
+    features: Any
+    version: str
+    metrics: Mapping[str, float]
+    reused: bool
+
+    @property
+    def predictor(self) -> SuccessPredictor:
+        return SuccessPredictor(self.model, self.features)
+
+
+def confusion_table(observed_success: np.ndarray, predicted_success: np.ndarray) -> pd.DataFrame:
+    """Table II: percentages of all test episodes, rows predicted, columns observed."""
+    n = len(observed_success)
+    cells = {}
+    for p_name, p in (("Fail", False), ("Success", True)):
+        cells[p_name] = {o_name: 100.0 * np.sum((predicted_success == p) & (observed_success == o)) / n
+                         for o_name, o in (("Fail", False), ("Success", True))}
+    table = pd.DataFrame(cells).T
+    table.index.name = "predicted"
+    table["total_predicted"] = table.sum(axis=1)
+    table.loc["total_observed"] = table.sum(axis=0)
+    return table.round(1).reset_index()
+
+
+def classification_metrics(observed_success: np.ndarray, predicted_success: np.ndarray) -> dict[str, float]:
+    fail_obs, fail_pred = ~observed_success, ~predicted_success
+    true_fail = np.sum(fail_obs & fail_pred)
+    return {
+        "failure/accuracy": float(np.mean(observed_success == predicted_success)),
+        "failure/precision_fail": float(true_fail / max(np.sum(fail_pred), 1)),
+        "failure/recall_fail": float(true_fail / max(np.sum(fail_obs), 1)),
+        "failure/observed_fail_rate": float(np.mean(fail_obs)),
+        "failure/predicted_fail_rate": float(np.mean(fail_pred)),
+    }
+
+
+def ensure_failure_model(ctx: RunContext, spec: ActionSpec) -> TrainedClassifier:
+    """Load the tracked failure model of ``spec`` or collect, train, log and register it."""
+    features = instantiate(dict(spec.features), _convert_="all")
+    name = registered_name(ctx, spec.name, "failure")
+    key = _hash({"dataset": spec.collection.key(), "n_train": spec.n_train, "n_test": spec.n_test,
+                 "features": spec.features, "classifier": ctx.classifier})
+    found = ctx.tracker.find_model(name, key)
+    if found is not None:
+        model, version, metrics = found
+        return TrainedClassifier(spec.name, model, features, version, metrics, reused=True)
+    with ctx.tracker.run(f"{ctx.robot}.{spec.name} failure model", nested=True, tags={"action": spec.name, "robot": ctx.robot}):
+        ctx.tracker.log_params({"action": spec.name, "n_train": spec.n_train, "n_test": spec.n_test,
+                                "features": spec.features, "classifier": ctx.classifier})
+        train, _ = obtain_dataset(ctx, spec, "train", spec.n_train)
+        test, _ = obtain_dataset(ctx, spec, "test", spec.n_test)
+        model = clone(instantiate(dict(ctx.classifier), _convert_="all"))
+        model.fit(features.transform(train), train["success"].to_numpy(bool))
+        observed = test["success"].to_numpy(bool)
+        predicted = np.asarray(model.predict(features.transform(test))).astype(bool)
+        metrics = {**classification_metrics(observed, predicted), "collect/n_train": len(train), "collect/n_test": len(test)}
+        ctx.tracker.log_metrics(metrics)
+        table = confusion_table(observed, predicted)
+        ctx.tracker.log_table(table, f"tables/table_II_{spec.name}.csv")
+        figure = failure_plots.regions_figure(model, features, float(spec.plot.get("extent_m", 3.0)), f"{ctx.robot} {spec.name}")
+        ctx.tracker.log_figure(figure, f"figures/{spec.name}_failure_regions.png")
+        failure_plots.close(figure)
+        figure = failure_plots.confusion_figure(table, f"{spec.name}: {100 * metrics['failure/accuracy']:.1f} % correct")
+        ctx.tracker.log_figure(figure, f"figures/{spec.name}_confusion.png")
+        failure_plots.close(figure)
+        version = ctx.tracker.log_model(model, name, key, list(features.names), rules_text(model, list(features.names)),
+                                        metadata={"action": spec.name, "kind": "failure"})
+    return TrainedClassifier(spec.name, model, features, version, metrics, reused=False)

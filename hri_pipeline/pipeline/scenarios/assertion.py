@@ -1,0 +1,102 @@
+"""Scenario of subgoal assertion (paper Sec. V, Fig. 11): random ball approaches executed
+with and without assertion on the same episodes; the failure model decides when a subgoal is
+asserted, subgoal refinement where it lies."""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+import numpy as np
+import pandas as pd
+from hydra.utils import get_class
+
+from hri_pipeline.pipeline import assertion_plots
+from hri_pipeline.pipeline.assertion import SubgoalSpec, assert_subgoals
+from hri_pipeline.pipeline.context import RunContext
+from hri_pipeline.pipeline.evaluation import EpisodeJob, ExecutionSetup, outcomes_table, run_parallel
+from hri_pipeline.pipeline.failure_models import ensure_failure_model
+from hri_pipeline.pipeline.sampling import episode_rng, parse_sampler, sample_parameters
+from hri_pipeline.pipeline.scenarios.refinement import predictors_for
+from hri_pipeline.planning import InstantiatedPlan, InstantiatedStep, StepParameter
+
+
+def bound_plan(skill: str, params: dict[str, float], order: Sequence[str]) -> InstantiatedPlan:
+    """A one-step plan with every parameter bound."""
+    step = InstantiatedStep(0, skill, skill, ("start", "goal"), tuple(StepParameter(p, value=params[p]) for p in order))
+    return InstantiatedPlan((step,), ())
+
+
+def subgoal_spec(ctx: RunContext) -> SubgoalSpec:
+    s = ctx.scenario_settings["subgoal"]
+    return SubgoalSpec(str(s["skill"]), tuple(s["goal_parameters"]), tuple(s["start_parameters"]),
+                       {k: tuple(map(float, v)) for k, v in s["ranges"].items()})
+
+
+def run(ctx: RunContext, stages: Sequence[str]) -> None:
+    s = ctx.scenario_settings
+    action = ctx.action(str(s["action"]))
+    failure = ensure_failure_model(ctx, action)
+    metrics = {k: v for k, v in failure.metrics.items() if k.startswith("failure/")}
+    ctx.tracker.log_metrics(metrics)
+    print(f"\nfailure model of {action.name}: {100 * metrics['failure/accuracy']:.1f} % of "
+          f"{int(failure.metrics['collect/n_test'])} held-out episodes correct "
+          f"(observed fail rate {100 * metrics['failure/observed_fail_rate']:.0f} %)")
+    if "evaluate" not in stages:
+        return
+    spec = subgoal_spec(ctx)
+    skill_class = get_class(action.collection.skill["_target_"])
+    subgoal_params = get_class(ctx.action(spec.skill).collection.skill["_target_"]).parameter_names
+    distributions = parse_sampler(action.collection.sampler, tuple(skill_class.parameter_names))
+    episodes = [sample_parameters(distributions, episode_rng(ctx.seed, "eval", i)) for i in range(int(s["n_episodes"]))]
+    validity = {action.name: failure.predictor}
+    jobs, asserted = [], []
+    for i, params in enumerate(episodes):
+        plain = bound_plan(action.name, params, skill_class.parameter_names)
+        plan, failing = assert_subgoals(plain, validity, spec, subgoal_params)
+        asserted.append(bool(failing))
+        setup = (action.name, params)
+        jobs.append(EpisodeJob(i, plain, "without_assertion", {}, setup))
+        jobs.append(EpisodeJob(i, plan, "with_assertion", None, setup))
+    skills = sorted({action.name, spec.skill})
+    execution = ExecutionSetup(
+        world=ctx.world,
+        skills={name: ctx.action(name).collection.skill for name in skills},
+        optimizer=ctx.optimizer,
+        predictors=predictors_for(ctx, skills),
+        validity=validity,
+        seed=ctx.seed,
+    )
+    modes = {"without_assertion": "baseline", "with_assertion": "refined"}
+    results = run_parallel(execution, [EpisodeJob(j.episode, j.plan, modes[j.mode], j.baseline, j.setup) for j in jobs],
+                           ctx.workers, f"evaluate {ctx.scenario}", ctx.show_progress)
+    names = {v: k for k, v in modes.items()}
+    results = [(e, names[m], o) for e, m, o in results]
+    table = outcomes_table(results)
+    table["asserted"] = table["episode"].map(dict(enumerate(asserted)))
+    wide = table.pivot(index="episode", columns="mode", values="success").astype(bool)
+    durations = table.pivot(index="episode", columns="mode", values="duration_s")
+    both = wide["without_assertion"] & wide["with_assertion"]
+    summary = {
+        "assertion/n_episodes": len(episodes),
+        "assertion/predicted_fail_rate": float(np.mean(asserted)),
+        "assertion/success_without": float(wide["without_assertion"].mean()),
+        "assertion/success_with": float(wide["with_assertion"].mean()),
+        "assertion/success_with_when_asserted": float(wide["with_assertion"][np.array(asserted)].mean()) if any(asserted) else float("nan"),
+        "assertion/mean_duration_without_s": float(durations["without_assertion"][wide["without_assertion"]].mean()),
+        "assertion/mean_duration_with_s": float(durations["with_assertion"][wide["with_assertion"]].mean()),
+        "assertion/mean_duration_both_succeeded_without_s": float(durations["without_assertion"][both].mean()),
+        "assertion/mean_duration_both_succeeded_with_s": float(durations["with_assertion"][both].mean()),
+    }
+    ctx.tracker.log_metrics(summary)
+    ctx.tracker.log_table(table, "tables/approaches.csv")
+    report = pd.DataFrame([{"n": len(episodes), "predicted_fail_pct": round(100 * summary["assertion/predicted_fail_rate"], 1),
+                            "success_without_pct": round(100 * summary["assertion/success_without"], 1),
+                            "success_with_pct": round(100 * summary["assertion/success_with"], 1),
+                            "failure_model_accuracy_pct": round(100 * metrics["failure/accuracy"], 1),
+                            "paper": s.get("paper", "")}])
+    ctx.tracker.log_table(report, "tables/assertion.csv")
+    print(f"\nSubgoal assertion ({ctx.scenario}, simulated):\n{report.to_string(index=False)}")
+    shown = [i for i, a in enumerate(asserted) if a][: int(s.get("figures", {}).get("n_approaches", 3))]
+    figure = assertion_plots.approaches_figure(execution, [jobs[2 * i + 1] for i in shown], ctx.world)
+    ctx.tracker.log_figure(figure, "figures/asserted_approaches.png")
+    assertion_plots.close(figure)
