@@ -1,0 +1,63 @@
+"""Subgoal assertion as a plan transform."""
+
+import numpy as np
+import pytest
+
+from hri_pipeline.optimization import GridOptimizer
+from hri_pipeline.pipeline.assertion import SubgoalSpec, assert_subgoals
+from hri_pipeline.pipeline.refinement import refine_step
+from hri_pipeline.planning import InstantiatedPlan, InstantiatedStep, StepParameter
+
+POSE = ("x", "y", "phi", "v", "x_g", "y_g", "phi_g", "v_g")
+SPEC = SubgoalSpec("goto_pose", ("x_g", "y_g", "phi_g", "v_g"), ("x", "y", "phi", "v"),
+                   {"x": (-4.0, 4.0), "y": (-2.0, 2.0), "phi": (-np.pi, np.pi), "v": (0.0, 0.5)})
+
+
+def approach(x_start):
+    values = dict(zip(POSE, (x_start, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)))
+    step = InstantiatedStep(0, "approach_ball", "approachball", ("pos1", "pos2"), tuple(StepParameter(p, value=values[p]) for p in POSE))
+    return InstantiatedPlan((step,), ())
+
+
+def succeeds_from_behind(columns):
+    """A stand-in failure model: succeeds when starting behind the goal (x < goal x - 0.5)."""
+    return np.asarray(columns["x"]) < np.asarray(columns["x_g"]) - 0.5
+
+
+FAILURE = {"approach_ball": succeeds_from_behind}
+
+
+def test_no_subgoal_when_success_is_predicted():
+    plan, asserted = assert_subgoals(approach(-2.0), FAILURE, SPEC, POSE)
+    assert asserted == () and len(plan.steps) == 1
+
+
+def test_subgoal_inserted_exactly_when_failure_is_predicted():
+    plan, asserted = assert_subgoals(approach(2.0), FAILURE, SPEC, POSE)
+    assert asserted == (0,)
+    assert [s.skill for s in plan.steps] == ["goto_pose", "approach_ball"]
+    assert plan.free_names == ("subgoal0.x", "subgoal0.y", "subgoal0.phi", "subgoal0.v")
+    goto, app = plan.steps
+    assert goto.bound["x"] == 2.0 and goto.free["x_g"] == "subgoal0.x"  # from the old start ...
+    assert app.free["x"] == "subgoal0.x" and app.bound["x_g"] == 0.0     # ... via the subgoal to the ball
+
+
+def test_refined_subgoal_lies_in_the_predicted_success_region():
+    plan, _ = assert_subgoals(approach(2.0), FAILURE, SPEC, POSE)
+    predictors = {"goto_pose": lambda c: np.hypot(c["x_g"] - c["x"], c["y_g"] - c["y"]),
+                  "approach_ball": lambda c: np.hypot(c["x_g"] - c["x"], c["y_g"] - c["y"])}
+    choice = refine_step(plan, predictors, 0, "refined", GridOptimizer(points_per_dim=9), np.random.default_rng(0), {}, validity=FAILURE)
+    subgoal = dict(zip(plan.free_names, choice.values))
+    assert subgoal["subgoal0.x"] < -0.5
+    assert np.isfinite(choice.predicted_s).all()
+
+
+def test_skill_without_failure_model_passes_through_unchanged():
+    plan = approach(2.0)
+    same, asserted = assert_subgoals(plan, {"dribble_ball": succeeds_from_behind}, SPEC, POSE)
+    assert asserted == () and same == plan
+
+
+def test_subgoal_spec_is_checked():
+    with pytest.raises(KeyError, match="phi"):
+        SubgoalSpec("goto_pose", ("x_g", "phi_g"), ("x", "phi"), {"x": (0, 1)})

@@ -1,0 +1,86 @@
+"""Subgoal refinement on synthetic duration models: windows, shared free parameters, INVALID."""
+
+import numpy as np
+import pytest
+
+from hri_pipeline.optimization import GeneticOptimizer, GridOptimizer
+from hri_pipeline.pipeline.refinement import ChainObjective, refine_step, window
+from hri_pipeline.planning import FreeParameter, InstantiatedPlan, InstantiatedStep, StepParameter
+
+
+def two_step_plan():
+    """step 0 ends at angle a (free), step 1 starts there: like approach + dribble."""
+    step0 = InstantiatedStep(0, "first", "first", ("p1", "p2"), (StepParameter("a_g", free="p2.a"),))
+    step1 = InstantiatedStep(1, "second", "second", ("p2", "p3"), (StepParameter("a", free="p2.a"),))
+    return InstantiatedPlan((step0, step1), (FreeParameter("p2.a", -3.0, 3.0),))
+
+
+PREDICTORS = {
+    "first": lambda c: 1.0 + np.abs(c["a_g"]),  # fastest to go straight (a = 0)
+    "second": lambda c: 1.0 + 2.0 * np.abs(c["a"] - 2.0),  # wants to start at a = 2
+}
+
+
+def test_windows():
+    assert window("greedy", 0, 3) == (0,)
+    assert window("refined", 0, 3) == (0, 1)
+    assert window("refined", 2, 3) == (2,)
+    assert window("chain", 1, 3) == (1, 2)
+    with pytest.raises(ValueError, match="mode"):
+        window("lazy", 0, 2)
+
+
+def test_chain_objective_sums_steps_sharing_the_free_parameter():
+    objective = ChainObjective(two_step_plan(), PREDICTORS, (0, 1))
+    np.testing.assert_allclose(objective(np.array([[0.0], [2.0]])), [1 + 1 + 4, 1 + 2 + 1])
+
+
+@pytest.mark.parametrize("optimizer", [GeneticOptimizer(), GridOptimizer(points_per_dim=601)])
+def test_refined_choice_beats_greedy_in_predicted_chain_cost(optimizer):
+    plan = two_step_plan()
+    rng = np.random.default_rng(0)
+    greedy = refine_step(plan, PREDICTORS, 0, "greedy", optimizer, rng, fixed={})
+    refined = refine_step(plan, PREDICTORS, 0, "refined", optimizer, rng, fixed={})
+    assert greedy.values[0] == pytest.approx(0.0, abs=0.02)
+    assert refined.values[0] == pytest.approx(2.0, abs=0.02)
+    chain = ChainObjective(plan, PREDICTORS, (0, 1))
+    assert chain(refined.values[None])[0] <= chain(greedy.values[None])[0]
+
+
+def test_refined_never_predicts_worse_than_greedy_on_random_problems():
+    rng = np.random.default_rng(1)
+    for _ in range(10):
+        target, slope = rng.uniform(-3, 3), rng.uniform(0.2, 3)
+        predictors = {"first": PREDICTORS["first"], "second": lambda c, t=target, s=slope: 1 + s * np.abs(c["a"] - t)}
+        plan = two_step_plan()
+        chain = ChainObjective(plan, predictors, (0, 1))
+        opt = GeneticOptimizer()
+        greedy = refine_step(plan, predictors, 0, "greedy", opt, np.random.default_rng(2), fixed={})
+        refined = refine_step(plan, predictors, 0, "refined", opt, np.random.default_rng(2), fixed={})
+        assert chain(refined.values[None])[0] <= chain(greedy.values[None])[0] + 1e-6
+
+
+def test_invalid_regions_are_avoided():
+    plan = two_step_plan()
+    validity = {"second": lambda c: c["a"] < 1.0}  # the failure model forbids starting at a >= 1
+    refined = refine_step(plan, PREDICTORS, 0, "refined", GridOptimizer(points_per_dim=601), np.random.default_rng(0), {}, validity=validity)
+    assert refined.values[0] < 1.0
+    assert refined.values[0] == pytest.approx(1.0, abs=0.02)  # the best valid point is on the border
+
+
+def test_pinned_subgoals_and_observed_start_are_respected():
+    plan = two_step_plan()
+    at_second = refine_step(plan, PREDICTORS, 1, "refined", GeneticOptimizer(), np.random.default_rng(0), fixed={"p2.a": -1.0})
+    assert at_second.values[0] == pytest.approx(-1.0)
+    assert at_second.predicted_s[0] == pytest.approx(1 + 2 * 3.0)
+
+
+def test_missing_model_is_named():
+    with pytest.raises(KeyError, match="second"):
+        ChainObjective(two_step_plan(), {"first": PREDICTORS["first"]}, (0, 1))
+
+
+def test_nan_from_a_model_is_an_error():
+    predictors = {**PREDICTORS, "second": lambda c: np.full(len(c["a"]), np.nan)}
+    with pytest.raises(ValueError, match="second"):
+        ChainObjective(two_step_plan(), predictors, (0, 1))(np.zeros((3, 1)))
