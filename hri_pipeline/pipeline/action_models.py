@@ -22,6 +22,7 @@ from hri_pipeline.models import rules_text
 from hri_pipeline.pipeline import plots
 from hri_pipeline.pipeline.collection import collect
 from hri_pipeline.pipeline.context import ActionSpec, RunContext
+from hri_pipeline.pipeline.errors import MissingModelError
 from hri_pipeline.pipeline.training import (
     DurationScore,
     curve_sizes,
@@ -61,12 +62,13 @@ class DurationPredictor:
         return np.asarray(self.model.predict(self.features.transform(columns)), dtype=float)
 
 
-def _hash(payload: Mapping[str, Any]) -> str:
+def content_key(payload: Mapping[str, Any]) -> str:
+    """A short, stable hash of a JSON-able payload (dataset and model identities)."""
     return hashlib.sha256(json.dumps(payload, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
 
 def model_key(ctx: RunContext, spec: ActionSpec) -> str:
-    return _hash(
+    return content_key(
         {
             "dataset": spec.collection.key(),
             "n_train": spec.n_train,
@@ -81,10 +83,19 @@ def registered_name(ctx: RunContext, action: str, kind: str = "duration") -> str
     return f"{ctx.robot}-{action}-{kind}"
 
 
+def require_training_allowed(ctx: RunContext, name: str, key: str) -> None:
+    """A run without the ``train`` stage must not silently collect and train."""
+    if not ctx.allow_training:
+        raise MissingModelError(
+            f"no tracked model {name!r} with key {key} at {ctx.tracker.tracking_uri}; "
+            "run with the train stage (e.g. stages=[train,evaluate]) to learn it"
+        )
+
+
 def obtain_dataset(ctx: RunContext, spec: ActionSpec, split: str, n_episodes: int) -> tuple[pd.DataFrame, bool]:
     """The first ``n_episodes`` of ``split``: from MLflow when tracked, else collected and logged."""
     name = f"{spec.name}_{split}"
-    key = _hash({"collection": spec.collection.key(), "split": split, "n": n_episodes})
+    key = content_key({"collection": spec.collection.key(), "split": split, "n": n_episodes})
     tracked = ctx.tracker.find_dataset(name, key)
     if tracked is not None:
         ctx.tracker.log_dataset(tracked, name, key, context="training" if split == "train" else split, target="duration_s")
@@ -116,6 +127,7 @@ def ensure_duration_model(ctx: RunContext, spec: ActionSpec) -> TrainedModel:
     if found is not None:
         model, version, metrics = found
         return TrainedModel(spec.name, model, features, name, version, metrics, reused=True)
+    require_training_allowed(ctx, name, key)
 
     learner = instantiate(dict(ctx.learner), _convert_="all")
     with ctx.tracker.run(f"{ctx.robot}.{spec.name} duration model", nested=True, tags={"action": spec.name, "robot": ctx.robot}):

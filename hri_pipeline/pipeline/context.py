@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 from typing import Any, Mapping
 
 from hri_pipeline.pipeline.collection import CollectionSpec
+from hri_pipeline.pipeline.errors import ConfigError
 from hri_pipeline.tracking import Tracker
 
 
@@ -57,8 +58,11 @@ class RunContext:
     scenario_settings: Mapping[str, Any]
     collection: CollectionSettings
     tracker: Tracker
+    allow_training: bool = True
 
     def action(self, name: str) -> ActionSpec:
         if name not in self.actions:
-            raise KeyError(f"robot {self.robot!r} has no action {name!r}; it has {sorted(self.actions)}")
+            raise ConfigError(
+                f"robot {self.robot!r} has no action {name!r} (conf/robot/{self.robot}.yaml lists {sorted(self.actions)})"
+            )
         return self.actions[name]

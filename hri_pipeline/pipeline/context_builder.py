@@ -4,10 +4,13 @@ from __future__ import annotations
 
 from typing import Any
 
+from hydra.utils import get_class
 from omegaconf import DictConfig, OmegaConf
 
 from hri_pipeline.pipeline.collection import CollectionSpec
 from hri_pipeline.pipeline.context import ActionSpec, CollectionSettings, RunContext
+from hri_pipeline.pipeline.errors import ConfigError
+from hri_pipeline.pipeline.sampling import parse_sampler
 from hri_pipeline.tracking import Tracker
 
 
@@ -22,6 +25,10 @@ def action_specs(cfg: DictConfig) -> dict[str, ActionSpec]:
         action = _plain(action)
         if action.get("name", name) != name:
             raise ValueError(f"robot.actions.{name}.name is {action['name']!r}: the key and the name must agree")
+        try:
+            parse_sampler(action["sampler"], tuple(get_class(action["skill"]["_target_"]).parameter_names))
+        except (KeyError, ValueError) as error:
+            raise ConfigError(f"robot.actions.{name}.{error.args[0]}") from error
         collection = CollectionSpec(
             action=name,
             world=_plain(cfg.robot.world),

@@ -13,7 +13,7 @@ from sklearn.base import clone
 
 from hri_pipeline.models import rules_text
 from hri_pipeline.pipeline import failure_plots
-from hri_pipeline.pipeline.action_models import _hash, obtain_dataset, registered_name
+from hri_pipeline.pipeline.action_models import content_key, obtain_dataset, registered_name, require_training_allowed
 from hri_pipeline.pipeline.context import ActionSpec, RunContext
 
 
@@ -72,12 +72,13 @@ def ensure_failure_model(ctx: RunContext, spec: ActionSpec) -> TrainedClassifier
     """Load the tracked failure model of ``spec`` or collect, train, log and register it."""
     features = instantiate(dict(spec.features), _convert_="all")
     name = registered_name(ctx, spec.name, "failure")
-    key = _hash({"dataset": spec.collection.key(), "n_train": spec.n_train, "n_test": spec.n_test,
+    key = content_key({"dataset": spec.collection.key(), "n_train": spec.n_train, "n_test": spec.n_test,
                  "features": spec.features, "classifier": ctx.classifier})
     found = ctx.tracker.find_model(name, key)
     if found is not None:
         model, version, metrics = found
         return TrainedClassifier(spec.name, model, features, version, metrics, reused=True)
+    require_training_allowed(ctx, name, key)
     with ctx.tracker.run(f"{ctx.robot}.{spec.name} failure model", nested=True, tags={"action": spec.name, "robot": ctx.robot}):
         ctx.tracker.log_params({"action": spec.name, "n_train": spec.n_train, "n_test": spec.n_test,
                                 "features": spec.features, "classifier": ctx.classifier})

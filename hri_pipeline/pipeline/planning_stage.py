@@ -70,12 +70,13 @@ def plan_task(ctx: RunContext, belief: Mapping[str, float]) -> PlannedTask:
     pddl = ctx.scenario_settings.get("pddl")
     if not pddl:
         raise PlanStageError(f"scenario {ctx.scenario!r} has no `pddl:` section (domain, problem, bindings)")
+    problem_path = project_path(pddl["problem"])
     try:
-        result = plan_problem(str(project_path(pddl["domain"])), str(project_path(pddl["problem"])), planner=ctx.planner)
+        result = plan_problem(str(project_path(pddl["domain"])), str(problem_path), planner=ctx.planner)
         links = derive_causal_links(result)
         plan = instantiate(result, load_bindings(str(project_path(pddl["bindings"]))), belief, skill_parameters(ctx))
     except UnsolvableProblemError as error:
-        raise UnsolvableError(str(error)) from error
+        raise UnsolvableError(f"unsolvable planning problem {problem_path}: {error}") from error
     except PlanningError as error:
         raise PlanStageError(str(error)) from error
     return PlannedTask(result, links, plan)

@@ -39,6 +39,7 @@ def run(cfg: DictConfig) -> None:
         ctx = build_context(cfg)
     except (KeyError, ValueError, TypeError) as error:
         raise ConfigError(f"invalid configuration: {error}") from error
+    ctx.allow_training = "train" in stages
     with ctx.tracker.run(f"{ctx.robot}/{ctx.scenario}", tags={"robot": ctx.robot, "scenario": ctx.scenario}):
         ctx.tracker.log_params(flatten(cfg))
         handler(ctx, stages)

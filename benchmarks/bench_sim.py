@@ -1,0 +1,57 @@
+"""Simulation speed per skill: simulated seconds per wall second, one worker and all cores.
+
+    python benchmarks/bench_sim.py [--episodes 60] [--skills goto_pose,dribble_ball,approach_ball,reach]
+
+Episodes are sampled and executed exactly as the collection stage does (same configs, same
+chunked parallel collector); world start-up and process start-up are included in the time.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import tempfile
+import time
+from pathlib import Path
+
+from hydra import compose, initialize_config_dir
+
+from hri_pipeline.pipeline.collection import collect
+from hri_pipeline.pipeline.context_builder import action_specs
+
+CONF = Path(__file__).resolve().parents[1] / "conf"
+ROBOT_OF = {"goto_pose": "pioneer", "dribble_ball": "pioneer", "approach_ball": "pioneer", "reach": "powercube"}
+
+
+def spec_for(skill: str, chunk_size: int):
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        cfg = compose("config", [f"robot={ROBOT_OF[skill]}", f"collection.chunk_size={chunk_size}", "seed=12345"])
+    return action_specs(cfg)[skill]
+
+
+def measure(skill: str, episodes: int, workers: int) -> tuple[float, float, float]:
+    """(simulated s, wall s, simulated s per wall s) for ``episodes`` fresh episodes."""
+    spec = spec_for(skill, chunk_size=max(1, episodes // (2 * workers)))
+    with tempfile.TemporaryDirectory() as data_dir:
+        started = time.perf_counter()
+        frame = collect(spec.collection, "train", episodes, data_dir, workers=workers, show_progress=False)
+        wall = time.perf_counter() - started
+    simulated = float(frame["duration_s"].sum())
+    return simulated, wall, simulated / wall
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--episodes", type=int, default=60)
+    parser.add_argument("--skills", default="goto_pose,dribble_ball,approach_ball,reach")
+    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="the 'all cores' worker count")
+    args = parser.parse_args()
+    print(f"{'skill':<15}{'workers':>8}{'episodes':>9}{'sim s':>9}{'wall s':>8}{'sim-s/s':>9}{'per core':>9}")
+    for skill in args.skills.split(","):
+        for workers in sorted({1, args.workers}):
+            simulated, wall, rate = measure(skill, args.episodes, workers)
+            print(f"{skill:<15}{workers:>8}{args.episodes:>9}{simulated:>9.0f}{wall:>8.1f}{rate:>9.0f}{rate / workers:>9.0f}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,64 @@
+"""Bad input gives a clear error naming the file or field, a non-zero exit code, no traceback."""
+
+import pytest
+
+from hri_pipeline.pipeline.runner import main
+from tests.conftest import compose_config
+
+BAD_DOMAIN = """(define (domain soccer)
+  (:requirements :strips)
+  (:predicates (robot ?p) (ball ?p)
+  (:action approachball :parameters (?from ?to)
+"""
+
+UNSOLVABLE = """(define (problem nothing-to-do) (:domain soccer)
+  (:objects pos1 pos2 pos3)
+  (:init (robot pos1))
+  (:goal (ball pos3)))
+"""
+
+
+def run(overrides, tracking_overrides):
+    return main(compose_config(tracking_overrides + overrides))
+
+
+def test_malformed_pddl_names_the_file(tmp_path, tracking_overrides, capsys):
+    domain = tmp_path / "broken_domain.pddl"
+    domain.write_text(BAD_DOMAIN)
+    code = run(["scenario=soccer_approach_dribble", "stages=[plan]", f"scenario.pddl.domain={domain}"], tracking_overrides)
+    assert code == 3
+    assert "broken_domain.pddl" in capsys.readouterr().err
+
+
+def test_unsolvable_goal_has_its_own_exit_code(tmp_path, tracking_overrides, capsys):
+    problem = tmp_path / "unsolvable.pddl"
+    problem.write_text(UNSOLVABLE)
+    code = run(["scenario=soccer_approach_dribble", "stages=[plan]", f"scenario.pddl.problem={problem}"], tracking_overrides)
+    assert code == 5
+    err = capsys.readouterr().err
+    assert "unsolvable" in err and "unsolvable.pddl" in err
+
+
+def test_unknown_action_is_named(tracking_overrides, capsys):
+    code = run(["scenario=action_models", "scenario.actions=[kick_ball]"], tracking_overrides)
+    assert code == 2
+    err = capsys.readouterr().err
+    assert "kick_ball" in err and "goto_pose" in err
+
+
+def test_missing_model_without_train_stage(tracking_overrides, capsys):
+    code = run(["robot=powercube", "scenario=letters", "stages=[evaluate]"], tracking_overrides)
+    assert code == 4
+    assert "powercube-reach-duration" in capsys.readouterr().err
+
+
+def test_inverted_sampler_bounds_are_named(tracking_overrides, capsys):
+    overrides = ["scenario=action_models", "scenario.actions=[goto_pose]", "robot.actions.goto_pose.n_train=4",
+                 "robot.actions.goto_pose.sampler.x={low:2.0,high:-2.0}", "stages=[collect]"]
+    assert run(overrides, tracking_overrides) == 2
+    assert "robot.actions.goto_pose.sampler.x: inverted bounds" in capsys.readouterr().err
+
+
+def test_stage_that_the_scenario_does_not_have(tracking_overrides, capsys):
+    assert run(["scenario=letters", "robot=powercube", "stages=[plan]"], tracking_overrides) == 2
+    assert "not stages of scenario 'letters'" in capsys.readouterr().err
