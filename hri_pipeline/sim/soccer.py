@@ -55,7 +55,6 @@ class SoccerWorld(SimWorld):
     CHASSIS_HEIGHT_M = 0.25
     BAR_HEIGHT_M = 0.10
     BAR_THICKNESS_M = 0.02
-    BAR_LENGTH_M = 0.20
     BAR_APEX_X_M = 0.22
     HOLD_EXTRA_M = 0.005
 
@@ -70,6 +69,7 @@ class SoccerWorld(SimWorld):
         robot_radius_m: float = 0.25,
         robot_mass_kg: float = 10.0,
         bar_half_angle_deg: float = 45.0,
+        bar_length_m: float = 0.35,
         bar_friction: float = 0.3,
         ball_radius_m: float = 0.11,
         ball_mass_kg: float = 0.45,
@@ -85,6 +85,7 @@ class SoccerWorld(SimWorld):
         self.robot_radius_m = float(robot_radius_m)
         self.ball_radius_m = float(ball_radius_m)
         self.bar_half_angle_rad = math.radians(bar_half_angle_deg)
+        self.bar_length_m = float(bar_length_m)
         self.noise = BaseNoise.from_config(noise)
         self.limits = DriveLimits(v_max_mps, a_max_mps2, omega_max_radps, alpha_max_radps2)
         self.actuator = DiffDriveActuator(self.limits, self.noise)
@@ -112,7 +113,7 @@ class SoccerWorld(SimWorld):
         chassis_vis = c.createVisualShape(
             p.GEOM_CYLINDER, radius=self.robot_radius_m, length=h, rgbaColor=(0.8, 0.1, 0.1, 1)
         )
-        half = (0.5 * self.BAR_LENGTH_M, 0.5 * self.BAR_THICKNESS_M, 0.5 * self.BAR_HEIGHT_M)
+        half = (0.5 * self.bar_length_m, 0.5 * self.BAR_THICKNESS_M, 0.5 * self.BAR_HEIGHT_M)
         plate_col = c.createCollisionShape(p.GEOM_BOX, halfExtents=half)
         plate_vis = c.createVisualShape(p.GEOM_BOX, halfExtents=half, rgbaColor=(0.2, 0.2, 0.2, 1))
         theta = self.bar_half_angle_rad
@@ -123,7 +124,7 @@ class SoccerWorld(SimWorld):
             outward = np.array([-math.sin(theta), side * math.cos(theta)])
             centre = (
                 np.array([self.BAR_APEX_X_M, 0.0])
-                + 0.5 * self.BAR_LENGTH_M * along
+                + 0.5 * self.bar_length_m * along
                 + 0.5 * self.BAR_THICKNESS_M * outward
             )
             positions.append((float(centre[0]), float(centre[1]), z_rel))

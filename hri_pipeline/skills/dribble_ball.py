@@ -36,10 +36,10 @@ class DribbleBall:
 
     def __init__(
         self,
-        v_max_mps: float = 0.6,
+        v_max_mps: float = 0.8,
         a_max_mps2: float = 0.5,
         omega_max_radps: float = 0.8,
-        lateral_accel_max_mps2: float = 0.2,
+        lateral_accel_max_mps2: float = 0.25,
         max_force_n: float = 1.0,
         ball_lost_m: float = 0.05,
         capture_m: float = 0.15,

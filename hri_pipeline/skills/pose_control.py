@@ -13,9 +13,9 @@ beta = goal heading seen from the line to the goal):
 the goal heading on the last metres, instead of spiralling in at reduced speed), with ramps at ``a_max``/``omega_max`` and an optional lateral-acceleration cap |v omega| for
 dribbling. Mode switches handle rho -> 0, where alpha is undefined and the saturated law
 would spin: inside the position tolerance a goal we may stop at (v_g small) is finished by
-turning in place; close to the goal with a heading error over 90 degrees, a stoppable goal is
-approached by pure position pursuit (then turned in place), a moving goal by backing off to a
-via point ``retreat_m`` behind it and retrying. Far from the goal and outside its approach cone
+turning in place; close to a stoppable goal (v_g small) but not lined up, the robot pursues
+the goal position and then turns in place; close to a moving goal with a heading error over 90
+degrees, it backs off to a via point ``retreat_m`` behind the goal and retries. Far from the goal and outside its approach cone
 the law steers for a pre-goal ``pre_goal_m`` behind the goal (same law, goal heading, passing
 speed); inside the cone a line-following law brings the robot in along the goal heading.
 """
@@ -76,9 +76,9 @@ class PolarPoseController:
         pre_goal_m: float = 0.8,
         cone_slope: float = 0.6,
         cone_heading_rad: float = 0.8,
-        k_lateral: float = 2.0,
+        k_lateral: float = 3.0,
         k_heading: float = 4.0,
-        fade_m: float = 0.4,
+        fade_m: float = 0.25,
     ) -> None:
         self.limits = limits
         self.gains = gains
@@ -126,9 +126,10 @@ class PolarPoseController:
             self._via = None  # final alignment: turn in place
             return self._ramp(0.0, self.gains.k_turn * heading_error, dt_s)
         badly_placed = rho < self.close_m and abs(heading_error) > self.close_heading_rad
-        if can_stop and (self._pursuit or badly_placed):
-            # close to a goal we may stop at, facing the wrong way: drive onto it, then turn
-            # (sticky until the goal is reached, so the modes cannot chatter)
+        in_cone = self._in_approach_cone(state, goal)
+        if can_stop and (self._pursuit or (rho < self.close_m and not in_cone)):
+            # close to a goal we may stop at but not lined up: drive onto it, then turn in
+            # place (sticky until the goal is reached, so the modes cannot chatter)
             self._pursuit = True
             return self._polar(state, goal, dt_s, use_beta=False)
         if badly_placed and self._via is None:
@@ -139,7 +140,7 @@ class PolarPoseController:
             if math.hypot(self._via[0] - x, self._via[1] - y) > self.close_m:
                 return self._polar(state, self._via, dt_s, use_beta=False)
             self._via = None
-        if self._in_approach_cone(state, goal):
+        if in_cone:
             return self._final_approach(state, goal, dt_s)
         if rho > self.close_m:
             return self._polar(state, self._pre_goal(goal), dt_s, use_beta=True)
@@ -152,7 +153,9 @@ class PolarPoseController:
         c, s = math.cos(goal[2]), math.sin(goal[2])
         dx, dy = state[0] - goal[0], state[1] - goal[1]
         along, lateral = dx * c + dy * s, -dx * s + dy * c
-        fade = min(1.0, max(0.0, -along) / self.fade_m)
+        # a goal we may stop at gets the lateral correction to the end (the in-place turn fixes
+        # the heading); a moving goal lets it fade so the heading has converged on arrival
+        fade = 1.0 if self._can_stop_at(goal) else min(1.0, max(0.0, -along) / self.fade_m)
         heading_ref = goal[2] - math.atan(self.k_lateral * lateral) * fade
         heading_error = wrap(heading_ref - state[2])
         v = self._speed_profile(math.hypot(dx, dy), goal[3]) * max(0.0, math.cos(heading_error))
