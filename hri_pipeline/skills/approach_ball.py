@@ -38,7 +38,7 @@ class ApproachBall:
     name = "approach_ball"
     parameter_names = POSE_PARAMETERS
 
-    def __init__(self, ball_gap_m: float = 0.03, goto_pose: GotoPose | None = None) -> None:
+    def __init__(self, ball_gap_m: float = 0.02, goto_pose: GotoPose | None = None) -> None:
         self.ball_gap_m = ball_gap_m
         self.goto_pose = goto_pose if goto_pose is not None else GotoPose()
 
