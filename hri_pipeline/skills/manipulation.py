@@ -1,0 +1,320 @@
+"""B21 manipulation skills: ``reach``, ``pick_up``, ``put_down`` over one arm controller.
+
+All three take ``(x, y, phi, obj_x, obj_y, obj_z)``: the base pose the robot stands at and a
+point in world coordinates (the cup's bottom centre for reach/pick_up, the place spot for
+put_down; ``obj_z`` = the table top height). The controller works from the *sensed* base pose
+(so base sensing noise becomes a grasp-point error), converts the target into the base frame
+and approaches it along the tool axis, which points from the arm column towards the target
+and a fixed pitch below the horizontal (the world's ``tool_pitch_rad``):
+
+* ``ArmController.move_tool``: inverse kinematics (joint limits; a solution that misses the
+  pose by more than a tolerance is ``unreachable``), then ``move_joints``: a synchronised
+  time-optimal joint profile under the arm's speed/acceleration limits
+  (``joint_trajectory.plan_synchronised``) fed to the joint servos at the physics rate, until
+  the measured joints have settled at the goal. Touching a table is a ``collision``.
+* ``reach``: stow pose -> pre-grasp (``approach_m`` before the grasp point). Table I's
+  "B21 reach".
+* ``pick_up``: reach, approach, grasp (the world's fixed-constraint gripper closes if the tool
+  point is within ``grasp_tolerance_m`` of the cup's grasp point), lift, back to the stow
+  (carry) pose; success iff the cup is held at the end.
+* ``put_down``: from the carry pose to ``lift_m`` above the spot, lower, release, retract
+  horizontally, back to stow; success iff the cup then stands upright at the spot (checked at
+  least ``settle_s`` after the release).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Mapping, Sequence
+
+import numpy as np
+
+from hri_pipeline.sim.kitchen import KitchenWorld
+from hri_pipeline.skills.base import (
+    FAILURE_COLLISION,
+    FAILURE_TIMEOUT,
+    FAILURE_UNREACHABLE,
+    Outcome,
+    check_params,
+)
+from hri_pipeline.skills.joint_trajectory import plan_synchronised
+
+MANIPULATION_PARAMETERS = ("x", "y", "phi", "obj_x", "obj_y", "obj_z")
+BASE_STATE = ("x", "y", "phi")
+FAILURE_GRASP_MISSED = "grasp_missed"
+FAILURE_NOT_HOLDING = "not_holding"
+FAILURE_DROPPED = "dropped"
+FAILURE_MISPLACED = "misplaced"
+
+
+@dataclass(frozen=True)
+class ArmTolerances:
+    """When a joint motion has arrived, and how exact an IK solution must be."""
+
+    joint_position_rad: float = 0.01
+    joint_velocity_radps: float = 0.05
+    ik_position_m: float = 0.005
+    ik_orientation_rad: float = 0.03
+    settle_timeout_s: float = 2.0
+
+
+class ArmController:
+    """Moves the B21 arm in joint space to IK targets given in the base frame."""
+
+    def __init__(self, tolerances: ArmTolerances = ArmTolerances()) -> None:
+        self.tolerances = tolerances
+
+    def move_joints(
+        self, world: KitchenWorld, q_goal: Sequence[float], rng: np.random.Generator
+    ) -> str | None:
+        """Servo from the measured joints to ``q_goal`` (at rest); return a failure or None."""
+        tol = self.tolerances
+        q0, _ = world.measure_arm(rng)
+        goal = np.asarray(q_goal, dtype=float)
+        plan = plan_synchronised(
+            np.asarray(q0), np.zeros(6), goal, np.zeros(6),
+            world.arm_qdot_max_radps, world.arm_qddot_max_radps2,
+        )
+        n_sub, dt = world.substeps_per_control, world.dt_physics_s
+        n_ticks = int(math.ceil((plan.duration_s + tol.settle_timeout_s) / world.dt_control_s))
+        t = np.arange(n_ticks * n_sub) * dt
+        q_ref, qd_ref, _ = plan.sample(np.minimum(t, plan.duration_s))
+        qd_ref[t >= plan.duration_s] = 0.0
+        q_rows, qd_rows = q_ref.tolist(), qd_ref.tolist()
+        goal_list = goal.tolist()
+        for k in range(n_ticks):
+            rows = slice(k * n_sub, (k + 1) * n_sub)
+            if world.step_arm(q_rows[rows], qd_rows[rows], rng):
+                return FAILURE_COLLISION
+            if (k + 1) * n_sub * dt < plan.duration_s:
+                continue
+            q, qd = world.measure_arm(rng)
+            if all(
+                abs(a - b) <= tol.joint_position_rad and abs(v) <= tol.joint_velocity_radps
+                for a, b, v in zip(q, goal_list, qd)
+            ):
+                return None
+        return FAILURE_TIMEOUT
+
+    def move_tool(
+        self,
+        world: KitchenWorld,
+        tool_base_m: Sequence[float],
+        yaw_base_rad: float,
+        rng: np.random.Generator,
+    ) -> str | None:
+        """IK for the tool at a base-frame point, pointing at heading ``yaw_base_rad`` (and the
+        world's tool pitch), then ``move_joints``; ``unreachable`` if the IK misses by more
+        than the tolerance."""
+        q_now, _ = world.arm_joint_state()
+        solution = world.solve_ik(tool_base_m, yaw_base_rad, q_now)
+        tol = self.tolerances
+        if solution.position_error_m > tol.ik_position_m or solution.orientation_error_rad > tol.ik_orientation_rad:
+            return FAILURE_UNREACHABLE
+        return self.move_joints(world, solution.q_rad, rng)
+
+    def hold(self, world: KitchenWorld, duration_s: float, rng: np.random.Generator) -> str | None:
+        """Keep the arm where it is for ``duration_s``."""
+        q, _ = world.arm_joint_state()
+        rows, zeros = [q] * world.substeps_per_control, [[0.0] * 6] * world.substeps_per_control
+        for _ in range(int(math.ceil(duration_s / world.dt_control_s - 1e-9))):
+            if world.step_arm(rows, zeros, rng):
+                return FAILURE_COLLISION
+        return None
+
+
+@dataclass(frozen=True)
+class ApproachGeometry:
+    """Where the tool goes for a target point, in the base frame the robot believes in."""
+
+    grasp_m: np.ndarray  # tool point at the grasp (cup axis, grasp height)
+    yaw_rad: float  # approach heading, from the arm column towards the target
+    axis: np.ndarray  # the tool's pointing direction (forward and down)
+
+    def offset(self, back_m: float = 0.0, up_m: float = 0.0) -> np.ndarray:
+        """The grasp point moved ``back_m`` back along the tool axis and ``up_m`` up."""
+        return self.grasp_m - back_m * self.axis + np.array((0.0, 0.0, up_m))
+
+
+def approach_geometry(
+    world: KitchenWorld,
+    params: Mapping[str, float],
+    rng: np.random.Generator,
+    bottom_in_tool_m: np.ndarray | None = None,
+) -> ApproachGeometry:
+    """The tool point for the target point of ``params`` in the sensed base frame: at the
+    cup's grasp height above it, or, for a held cup whose bottom centre sits at
+    ``bottom_in_tool_m`` in the tool frame, where that puts the bottom onto the point."""
+    s = world.sense_robot(rng)
+    dx, dy = params["obj_x"] - s.x, params["obj_y"] - s.y
+    c, si = math.cos(s.phi), math.sin(s.phi)
+    point = np.array((c * dx + si * dy, -si * dx + c * dy, params["obj_z"]))
+    yaw = math.atan2(point[1], point[0] - world.geometry.mount_forward_m)
+    rot = world.tool_matrix_base(yaw)
+    if bottom_in_tool_m is None:
+        grasp = point + np.array((0.0, 0.0, world.grasp_height_m))
+    else:
+        grasp = point - rot @ bottom_in_tool_m
+    return ApproachGeometry(grasp, yaw, rot[:, 2])
+
+
+class _ManipulationSkill:
+    """Shared parameters, start state and reset of the three skills."""
+
+    name = ""
+    parameter_names = MANIPULATION_PARAMETERS
+
+    def __init__(
+        self,
+        approach_m: float = 0.10,
+        lift_m: float = 0.08,
+        grasp_tolerance_m: float = 0.025,
+        place_tolerance_m: float = 0.03,
+        upright_tolerance_rad: float = 0.15,
+        settle_s: float = 0.5,
+        tolerances: ArmTolerances = ArmTolerances(),
+    ) -> None:
+        self.approach_m = float(approach_m)
+        self.lift_m = float(lift_m)
+        self.grasp_tolerance_m = float(grasp_tolerance_m)
+        self.place_tolerance_m = float(place_tolerance_m)
+        self.upright_tolerance_rad = float(upright_tolerance_rad)
+        self.settle_s = float(settle_s)
+        self.arm = ArmController(tolerances)
+
+    def start_state(self, world: KitchenWorld) -> dict[str, float]:
+        """The base pose ``x, y, phi`` as the world is now."""
+        s = world.robot_state()
+        return {"x": s.x, "y": s.y, "phi": s.phi}
+
+    def reset_to(self, world: KitchenWorld, params: Mapping[str, float]) -> None:
+        """Base at (x, y, phi), arm stowed, the first table under the target point (the point
+        at the table's centre in x and 0.075 m before its centre in y), a cup at the point."""
+        check_params(self, params)
+        world.reset_episode()
+        world.prepare_goto_pose()
+        table = world.table_names[0]
+        world.place_table(table, params["obj_x"], params["obj_y"] + 0.075)
+        world.set_robot_state(params["x"], params["y"], params["phi"])
+        self._place_cup(world, world.cup_names[0], params)
+
+    def _place_cup(self, world: KitchenWorld, cup: str, params: Mapping[str, float]) -> None:
+        world.place_cup(cup, params["obj_x"], params["obj_y"], params["obj_z"])
+
+    def _outcome(self, world: KitchenWorld, start_s: float, failure: str | None) -> Outcome:
+        return Outcome(
+            duration_s=world.time_s - start_s,
+            success=failure is None,
+            failure=failure,
+            final_state=self.start_state(world),
+        )
+
+
+class Reach(_ManipulationSkill):
+    """The arm motion alone: from the stow pose to the pre-grasp pose of a cup."""
+
+    name = "reach"
+
+    def execute(
+        self,
+        world: KitchenWorld,
+        params: Mapping[str, float],
+        rng: np.random.Generator,
+        record_trajectory: bool = False,
+    ) -> Outcome:
+        check_params(self, params)
+        world.begin_episode(rng)
+        start_s = world.time_s
+        g = approach_geometry(world, params, rng)
+        failure = self.arm.move_tool(world, g.offset(back_m=self.approach_m), g.yaw_rad, rng)
+        return self._outcome(world, start_s, failure)
+
+
+class PickUp(_ManipulationSkill):
+    """Reach, approach, grasp, lift and carry the cup standing at (obj_x, obj_y, obj_z)."""
+
+    name = "pick_up"
+
+    def execute(
+        self,
+        world: KitchenWorld,
+        params: Mapping[str, float],
+        rng: np.random.Generator,
+        record_trajectory: bool = False,
+    ) -> Outcome:
+        check_params(self, params)
+        world.begin_episode(rng)
+        start_s = world.time_s
+        failure = self._run(world, params, rng)
+        return self._outcome(world, start_s, failure)
+
+    def _run(self, world: KitchenWorld, params: Mapping[str, float], rng: np.random.Generator) -> str | None:
+        if world.held_cup is not None:
+            return FAILURE_GRASP_MISSED
+        cup = world.nearest_cup(np.array((params["obj_x"], params["obj_y"], params["obj_z"])))
+        g = approach_geometry(world, params, rng)
+        for target in (g.offset(back_m=self.approach_m), g.offset()):
+            failure = self.arm.move_tool(world, target, g.yaw_rad, rng)
+            if failure is not None:
+                return failure
+        if not world.grasp(cup, self.grasp_tolerance_m):
+            return FAILURE_GRASP_MISSED
+        failure = self.arm.move_tool(world, g.offset(up_m=self.lift_m), g.yaw_rad, rng)
+        failure = failure or self.arm.move_joints(world, world.rest_q_rad, rng)
+        if failure is not None:
+            return failure
+        held = np.linalg.norm(world.tool_position() - world.cup_grasp_point(cup))
+        return None if world.held_cup == cup and held <= self.grasp_tolerance_m else FAILURE_DROPPED
+
+
+class PutDown(_ManipulationSkill):
+    """Put the held cup down upright at the spot (obj_x, obj_y, obj_z) and retract."""
+
+    name = "put_down"
+
+    def _place_cup(self, world: KitchenWorld, cup: str, params: Mapping[str, float]) -> None:
+        world.attach_cup(cup)  # the start state of put_down: the cup in the hand, arm stowed
+
+    def execute(
+        self,
+        world: KitchenWorld,
+        params: Mapping[str, float],
+        rng: np.random.Generator,
+        record_trajectory: bool = False,
+    ) -> Outcome:
+        check_params(self, params)
+        world.begin_episode(rng)
+        start_s = world.time_s
+        failure = self._run(world, params, rng)
+        return self._outcome(world, start_s, failure)
+
+    def _run(self, world: KitchenWorld, params: Mapping[str, float], rng: np.random.Generator) -> str | None:
+        cup = world.held_cup
+        if cup is None:
+            return FAILURE_NOT_HOLDING
+        g = approach_geometry(world, params, rng, world.held_cup_bottom_in_tool())
+        clearance_m = 0.005  # release just above the table
+        for target in (g.offset(up_m=self.lift_m), g.offset(up_m=clearance_m)):
+            failure = self.arm.move_tool(world, target, g.yaw_rad, rng)
+            if failure is not None:
+                return failure
+        world.release()
+        released_s = world.time_s
+        failure = self.arm.move_tool(world, g.offset(back_m=self.approach_m, up_m=clearance_m), g.yaw_rad, rng)
+        failure = failure or self.arm.move_joints(world, world.rest_q_rad, rng)
+        if failure is not None:
+            return failure
+        wait_s = self.settle_s - (world.time_s - released_s)
+        if wait_s > 0 and (failure := self.arm.hold(world, wait_s, rng)) is not None:
+            return failure
+        return None if self._placed(world, cup, params) else FAILURE_MISPLACED
+
+    def _placed(self, world: KitchenWorld, cup: str, params: Mapping[str, float]) -> bool:
+        bottom = world.cup_bottom(cup)
+        return (
+            math.hypot(bottom[0] - params["obj_x"], bottom[1] - params["obj_y"]) <= self.place_tolerance_m
+            and abs(bottom[2] - params["obj_z"]) <= 0.01
+            and world.cup_tilt_rad(cup) <= self.upright_tolerance_rad
+            and world.cup_speed_mps(cup) <= 0.05
+        )
