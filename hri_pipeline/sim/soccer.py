@@ -235,6 +235,10 @@ class SoccerWorld(SimWorld):
         """Park the ball far outside the field (for plain goto_pose episodes)."""
         self.set_ball(10.0 * self.field_length_m, 10.0 * self.field_width_m)
 
+    def prepare_goto_pose(self) -> None:
+        """The ``MobileBaseWorld`` hook of a plain goto_pose episode: the ball out of the way."""
+        self.place_ball_away()
+
     def pocket_point(self, extra_m: float = 0.0) -> tuple[float, float]:
         """World position where the ball centre sits in the bar (plus ``extra_m`` forward)."""
         s = self.robot_state()

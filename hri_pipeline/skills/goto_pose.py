@@ -1,16 +1,19 @@
 """``goto_pose``: drive the robot centre from (x, y, phi, v) to (x_g, y_g, phi_g, v_g).
 
 Also home of ``run_pose_episode``, the control loop that ``approach_ball`` and
-``dribble_ball`` reuse with their own goal transform, limits and failure check.
+``dribble_ball`` reuse with their own goal transform, limits and failure check. It drives any
+``MobileBaseWorld`` (the soccer Pioneer, the kitchen B21); each robot's limits are the
+``GotoPose`` constructor's.
 """
 
 from __future__ import annotations
 
-from typing import Callable, Mapping
+import math
+from typing import Callable, Mapping, Protocol, TypeVar
 
 import numpy as np
 
-from hri_pipeline.sim.soccer import RobotState, SoccerWorld
+from hri_pipeline.sim.soccer import RobotState
 from hri_pipeline.skills.base import FAILURE_TIMEOUT, Outcome, check_params
 from hri_pipeline.skills.pose_control import (
     MotionLimits,
@@ -23,7 +26,40 @@ from hri_pipeline.skills.pose_control import (
 POSE_PARAMETERS = ("x", "y", "phi", "v", "x_g", "y_g", "phi_g", "v_g")
 TRAJECTORY_COLUMNS = ("t", "x", "y", "phi", "v", "ball_x", "ball_y")
 
-FailureCheck = Callable[[SoccerWorld, bool], "str | None"]
+
+
+class MobileBaseWorld(Protocol):
+    """What ``run_pose_episode`` and ``GotoPose`` need of a world with a unicycle base."""
+
+    @property
+    def time_s(self) -> float: ...
+
+    @property
+    def dt_control_s(self) -> float: ...
+
+    def reset_episode(self) -> None: ...
+
+    def prepare_goto_pose(self) -> None:
+        """Put task objects out of the way for a plain goto_pose episode."""
+        ...
+
+    def robot_state(self) -> RobotState: ...
+
+    def set_robot_state(self, x: float, y: float, phi: float, v: float = 0.0) -> None: ...
+
+    def sense_robot(self, rng: np.random.Generator) -> RobotState: ...
+
+    def begin_episode(self, rng: np.random.Generator) -> None: ...
+
+    def drive(
+        self, v_mps: float, omega_radps: float, rng: np.random.Generator, watch_ball: bool = False
+    ) -> bool:
+        """One control period at (v, omega); whether the watched contact happened."""
+        ...
+
+
+W = TypeVar("W", bound=MobileBaseWorld)
+FailureCheck = Callable[[W, bool], "str | None"]
 """Called after each control tick with (world, robot touched ball); returns a failure cause."""
 
 
@@ -32,15 +68,15 @@ def goal_of(params: Mapping[str, float]) -> State:
 
 
 def run_pose_episode(
-    world: SoccerWorld,
+    world: W,
     controller: PolarPoseController,
     goal: State,
     rng: np.random.Generator,
     timeout_s: float,
     record_trajectory: bool = False,
-    failure_check: FailureCheck | None = None,
+    failure_check: FailureCheck[W] | None = None,
     watch_ball: bool = False,
-    final_state: Callable[[SoccerWorld], Mapping[str, float]] | None = None,
+    final_state: Callable[[W], Mapping[str, float]] | None = None,
 ) -> Outcome:
     """Run ``controller`` on the observed pose until it reports the goal reached, a failure,
     or ``timeout_s`` of simulated time passed."""
@@ -79,9 +115,10 @@ def run_pose_episode(
     )
 
 
-def _row(world: SoccerWorld, t_s: float) -> tuple[float, ...]:
+def _row(world: MobileBaseWorld, t_s: float) -> tuple[float, ...]:
     s: RobotState = world.robot_state()
-    bx, by = world.ball_position()
+    ball = getattr(world, "ball_position", None)  # a world without a ball records NaN
+    bx, by = ball() if ball is not None else (math.nan, math.nan)
     return (t_s, s.x, s.y, s.phi, s.v, bx, by)
 
 
@@ -112,19 +149,19 @@ class GotoPose:
             PoseTolerance(position_tolerance_m, heading_tolerance_rad, speed_tolerance_mps),
         )
 
-    def start_state(self, world: SoccerWorld) -> dict[str, float]:
+    def start_state(self, world: MobileBaseWorld) -> dict[str, float]:
         """The robot-centre state ``x, y, phi, v`` as the world is now."""
         return world.robot_state().as_dict()
 
-    def reset_to(self, world: SoccerWorld, params: Mapping[str, float]) -> None:
+    def reset_to(self, world: MobileBaseWorld, params: Mapping[str, float]) -> None:
         check_params(self, params)
         world.reset_episode()
-        world.place_ball_away()
+        world.prepare_goto_pose()
         world.set_robot_state(params["x"], params["y"], params["phi"], params["v"])
 
     def execute(
         self,
-        world: SoccerWorld,
+        world: MobileBaseWorld,
         params: Mapping[str, float],
         rng: np.random.Generator,
         record_trajectory: bool = False,
