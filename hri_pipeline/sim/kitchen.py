@@ -116,11 +116,13 @@ class KitchenWorld(SimWorld):
         grasp_height_m: float = 0.075,
         noise: Mapping[str, Any] | BaseNoise | None = None,
         arm_noise: ArmNoise | None = None,
-        physics_hz: float = 120.0,
+        physics_hz: float = 60.0,
         control_hz: float = 20.0,
+        solver_iterations: int = 20,
         gui: bool = False,
     ) -> None:
         super().__init__(physics_hz=physics_hz, control_hz=control_hz, gui=gui)
+        self.client.setPhysicsEngineParameter(numSolverIterations=int(solver_iterations))
         if not tables:
             raise ValueError("the kitchen needs at least one table")
         if len(set(tables) | set(cups)) != len(tables) + len(cups):
@@ -202,10 +204,20 @@ class KitchenWorld(SimWorld):
     def reset_episode(self) -> None:
         """Back to the freshly built world: no grasp, zero clock, base at rest, arm servo at rest."""
         self.release()
+        self._drop_contact_caches()
         self.restore_baseline()
         self.actuator.reset(0.0)
         self._gain = self.arm_position_gain
         self._servo(self.rest_q_rad, (0.0,) * 6, self._gain)
+
+    def _drop_contact_caches(self) -> None:
+        """Separate every movable body so that the broadphase frees all contact manifolds
+        (``restoreState`` does not clear manifolds the snapshot did not have: without this,
+        warm-started contact impulses of the previous episode leak into the next one)."""
+        movable = [self.robot_id, *self.cup_ids.values()]
+        for i, body in enumerate(movable):
+            self.set_body_pose(body, (-PARK_DISTANCE_M - 5.0 * i, -PARK_DISTANCE_M, 1.0))
+        self.client.performCollisionDetection()
 
     def prepare_goto_pose(self) -> None:
         """Free driving (plain goto_pose episodes): park every table and cup far away."""

@@ -1,0 +1,108 @@
+"""B21 reach / pick_up / put_down: reachability, clean failures, a cup moved between tables,
+determinism and history independence."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from hri_pipeline.sim.kitchen import KitchenWorld
+from hri_pipeline.skills.base import FAILURE_UNREACHABLE, Skill
+from hri_pipeline.skills.goto_pose import GotoPose
+from hri_pipeline.skills.manipulation import FAILURE_NOT_HOLDING, PickUp, PutDown, Reach
+
+
+@pytest.fixture(scope="module")
+def world():
+    with KitchenWorld() as w:
+        yield w
+
+
+def params(world, x, y, phi, obj_x, obj_y):
+    return dict(x=x, y=y, phi=phi, obj_x=obj_x, obj_y=obj_y, obj_z=world.table_top_height_m)
+
+
+REACHABLE = [(0.0, -0.8, 0.5 * math.pi, 0.0, 0.0), (0.2, -0.7, 1.27, -0.1, -0.1), (0.0, -1.0, 1.57, 0.3, 0.1)]
+
+
+def test_skills_follow_the_protocol():
+    for skill in (Reach(), PickUp(), PutDown()):
+        assert isinstance(skill, Skill)
+        assert skill.parameter_names == ("x", "y", "phi", "obj_x", "obj_y", "obj_z")
+
+
+def test_reach_arrives_at_reachable_pregrasp_poses(world):
+    skill, durations = Reach(), []
+    for case in REACHABLE:
+        p = params(world, *case)
+        skill.reset_to(world, p)
+        outcome = skill.execute(world, p, np.random.default_rng(0))
+        assert outcome.success, (case, outcome)
+        durations.append(outcome.duration_s)
+        tool = world.tool_position()
+        grasp = world.cup_grasp_point(world.cup_names[0])
+        assert 0.05 < np.linalg.norm(tool - grasp) < 0.15  # pre-grasp: approach_m before it
+    assert 1.0 < min(durations) and max(durations) < 5.0
+    assert max(durations) - min(durations) > 0.3  # depends on where the cup is
+
+
+@pytest.mark.parametrize("obj", [(0.0, 1.5), (1.5, -0.8), (0.0, -0.45)])
+def test_unreachable_targets_fail_cleanly(world, obj):
+    skill = Reach()
+    p = params(world, 0.0, -0.8, 0.5 * math.pi, *obj)
+    skill.reset_to(world, p)
+    outcome = skill.execute(world, p, np.random.default_rng(0))
+    assert not outcome.success and outcome.failure == FAILURE_UNREACHABLE
+    assert outcome.duration_s == 0.0
+
+
+def test_put_down_without_a_cup_in_hand_fails(world):
+    p = params(world, *REACHABLE[0])
+    Reach().reset_to(world, p)
+    outcome = PutDown().execute(world, p, np.random.default_rng(0))
+    assert outcome.failure == FAILURE_NOT_HOLDING
+
+
+def test_cup_moves_from_table_a_to_table_b(world):
+    top = world.table_top_height_m
+    world.apply_belief({
+        "robot.x": -1.5, "robot.y": 0.6, "robot.phi": 0.5 * math.pi,
+        "table_a.x": -1.5, "table_a.y": 1.5, "table_b.x": 1.5, "table_b.y": 1.5,
+        "cup1.x": -1.4, "cup1.y": 1.35, "cup1.z": top,
+    })
+    rng = np.random.default_rng(5)
+    pick = PickUp().execute(world, params(world, -1.5, 0.6, 0.5 * math.pi, -1.4, 1.35), rng)
+    assert pick.success, pick
+    assert world.held_cup == "cup1"
+    goto = GotoPose(v_max_mps=0.7, a_max_mps2=0.5, omega_max_radps=1.0)
+    stand = {"x_g": 1.5, "y_g": 0.7, "phi_g": 0.5 * math.pi, "v_g": 0.0}
+    drive = goto.execute(world, {**goto.start_state(world), **stand}, rng)
+    assert drive.success, drive
+    assert world.held_cup == "cup1"
+    base = PutDown().start_state(world)
+    put = PutDown().execute(world, {**base, "obj_x": 1.6, "obj_y": 1.4, "obj_z": top}, rng)
+    assert put.success, put
+    assert world.held_cup is None
+    for _ in range(60):  # it stays there
+        world.step_physics()
+    assert world.cup_bottom("cup1") == pytest.approx((1.6, 1.4, top), abs=0.03)
+    assert world.cup_tilt_rad("cup1") < 0.05
+
+
+@pytest.mark.parametrize("skill", [Reach(), PickUp(), PutDown()], ids=lambda s: s.name)
+def test_same_rng_same_outcome_whatever_ran_before(world, skill):
+    p = params(world, *REACHABLE[1])
+
+    def run():
+        skill.reset_to(world, p)
+        return skill.execute(world, p, np.random.default_rng(11))
+
+    first = run()
+    other = params(world, *REACHABLE[2])
+    PickUp().reset_to(world, other)
+    PickUp().execute(world, other, np.random.default_rng(2))
+    second = run()
+    assert first.success
+    assert first == second
