@@ -17,8 +17,9 @@ sampler:
   y_g: {like: y}
   phi_g: {like: phi}
   v_g: {value: 0.0}
-plot:
-  vary: angle_to
+plot:                   # predicted time over the heading the robot starts dribbling with
+  vary: phi             # target straight along +x: angle_to = -phi
+  label: start heading phi
   low: -3.14159
   high: 3.14159
-  fixed: {dist: 3.0, angle_at: 0.0, v: 0.0, v_g: 0.0}
+  fixed: {x: 0.0, y: 0.0, v: 0.0, x_g: 3.0, y_g: 0.0, phi_g: 0.0, v_g: 0.0}

@@ -18,7 +18,8 @@ sampler:                # random task contexts on the field (metres, radians, m/
   phi_g: {like: phi}
   v_g: {low: 0.0, high: 0.3}
 plot:                   # paper Fig. 5: predicted time over angle_at in a fixed situation
-  vary: angle_at
+  vary: phi_g           # with the goal straight ahead, angle_at = phi_g
+  label: angle_at
   low: -3.14159
   high: 3.14159
-  fixed: {dist: 1.5, angle_to: 0.0, v: 0.0, v_g: 0.0}
+  fixed: {x: 0.0, y: 0.0, phi: 0.0, v: 0.0, x_g: 1.5, y_g: 0.0, v_g: 0.0}   # dist 1.5 m, angle_to 0

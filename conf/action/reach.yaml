@@ -17,8 +17,9 @@ sampler:                # joint space (rad, rad/s)
   q2_g: {like: q2}
   qd1_g: {like: qd1}
   qd2_g: {like: qd2}
-plot:
-  vary: dq1
+plot:                   # predicted time over the distance of joint 1 (joint 2 moves 0.5 rad)
+  vary: q1_g
+  label: dq1 (rad)
   low: 0.0
   high: 3.0
-  fixed: {dq2: 0.5}
+  fixed: {q1: 0.0, q2: 0.0, qd1: 0.0, qd2: 0.0, q2_g: 0.5, qd1_g: 0.0, qd2_g: 0.0}

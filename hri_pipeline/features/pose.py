@@ -7,6 +7,10 @@ is negative: the learner sees each situation once instead of twice.
 
 For skills whose goal is a ball position rather than a robot pose (``approach_ball``),
 ``goal_offset_m`` moves the goal back along the goal heading to the robot's target pose.
+
+``turn_features=True`` adds ``abs_angle_at`` (how far the arrival direction is off the
+straight line, either side) and ``heading_change`` (|phi_g - phi|, the total turn): a model
+tree then splits on "how much turning" directly instead of rebuilding it from signed angles.
 """
 
 from __future__ import annotations
@@ -18,6 +22,7 @@ import numpy as np
 from hri_pipeline.features.base import Columns, gather, wrap_angle
 
 POSE_FEATURES = ("dist", "angle_to", "angle_at", "v", "v_g")
+TURN_FEATURES = ("abs_angle_at", "heading_change")
 
 
 class PoseFeatures:
@@ -29,6 +34,7 @@ class PoseFeatures:
         goal: Sequence[str] = ("x_g", "y_g", "phi_g", "v_g"),
         mirror: bool = True,
         goal_offset_m: float = 0.0,
+        turn_features: bool = False,
     ) -> None:
         if len(start) != 4 or len(goal) != 4:
             raise ValueError("start and goal must each name (x, y, phi, v) parameters")
@@ -36,8 +42,9 @@ class PoseFeatures:
         self.goal = tuple(goal)
         self.mirror = mirror
         self.goal_offset_m = float(goal_offset_m)
+        self.turn_features = turn_features
         self.required_parameters = self.start + self.goal
-        self.names = POSE_FEATURES
+        self.names = POSE_FEATURES + (TURN_FEATURES if turn_features else ())
 
     def transform(self, columns: Columns) -> np.ndarray:
         x, y, phi, v, x_g, y_g, phi_g, v_g = gather(columns, self.required_parameters, "pose")
@@ -50,4 +57,7 @@ class PoseFeatures:
         if self.mirror:
             sign = np.where(angle_to < 0.0, -1.0, 1.0)
             angle_to, angle_at = angle_to * sign, angle_at * sign
-        return np.column_stack([np.hypot(dx, dy), angle_to, angle_at, v, v_g])
+        columns = [np.hypot(dx, dy), angle_to, angle_at, v, v_g]
+        if self.turn_features:
+            columns += [np.abs(angle_at), np.abs(wrap_angle(phi_g - phi))]
+        return np.column_stack(columns)

@@ -180,6 +180,9 @@ def _log_model_figures(ctx: RunContext, spec: ActionSpec, model: Any, features: 
     plots.close(figure)
     if spec.plot:
         p = spec.plot
-        figure = plots.prediction_over_feature(model, names, p["vary"], float(p["low"]), float(p["high"]), dict(p.get("fixed", {})), f"{ctx.robot} {spec.name}")
-        ctx.tracker.log_figure(figure, f"figures/{spec.name}_prediction_over_{p['vary']}.png")
+        figure = plots.prediction_over_parameter(
+            DurationPredictor(model, features), p["vary"], float(p["low"]), float(p["high"]),
+            dict(p.get("fixed", {})), f"{ctx.robot} {spec.name}", p.get("label"),
+        )
+        ctx.tracker.log_figure(figure, f"figures/{spec.name}_prediction_over_{p.get('label', p['vary'])}.png")
         plots.close(figure)

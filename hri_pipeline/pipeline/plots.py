@@ -13,26 +13,24 @@ import pandas as pd  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 
-def prediction_over_feature(
-    model: Any, feature_names: Sequence[str], vary: str, low: float, high: float, fixed: Mapping[str, float], title: str
+def prediction_over_parameter(
+    predictor: Any, vary: str, low: float, high: float, fixed: Mapping[str, float], title: str, label: str | None = None
 ) -> Figure:
-    """Paper Fig. 5: predicted duration over one feature with the others fixed, Cartesian and
-    (for angles) polar."""
-    if vary not in feature_names:
-        raise KeyError(f"plot.vary={vary!r} is not a feature; features are {list(feature_names)}")
+    """Paper Fig. 5: predicted duration while one action parameter varies in a fixed situation,
+    Cartesian and (for angles) polar."""
     values = np.linspace(low, high, 721)
-    frame = pd.DataFrame({name: np.full(values.shape, float(fixed.get(name, 0.0))) for name in feature_names})
-    frame[vary] = values
-    predicted = np.asarray(model.predict(frame[list(feature_names)].to_numpy()), dtype=float)
-    is_angle = vary.startswith("angle") or vary.endswith("_rad")
+    columns = {name: np.full(values.shape, float(v)) for name, v in fixed.items()}
+    columns[vary] = values
+    predicted = np.asarray(predictor(columns), dtype=float)
+    is_angle = "phi" in vary or (label or "").startswith("angle")
     figure = plt.figure(figsize=(10, 4.2) if is_angle else (6, 4.2))
     axis = figure.add_subplot(1, 2 if is_angle else 1, 1)
     axis.plot(np.degrees(values) if is_angle else values, predicted, color="tab:blue")
-    axis.set_xlabel(f"{vary} ({'deg' if is_angle else 'feature units'})")
+    axis.set_xlabel(f"{label or vary} ({'deg' if is_angle else 'parameter units'})")
     axis.set_ylabel("predicted duration (s)")
     axis.grid(alpha=0.3)
     fixed_text = ", ".join(f"{k}={v:g}" for k, v in fixed.items())
-    axis.set_title(f"{title}\n{fixed_text}", fontsize=9)
+    axis.set_title(f"{title}\n{fixed_text}", fontsize=8)
     if is_angle:
         polar = figure.add_subplot(1, 2, 2, projection="polar")
         polar.plot(values, predicted, color="tab:blue")

@@ -90,3 +90,11 @@ def test_goal_frame_features_place_the_start_around_the_goal():
     assert GoalFrameFeatures(mirror=True).transform(side)[0, 1] == pytest.approx(1.0)
     offset = GoalFrameFeatures(goal_offset_m=0.5, mirror=False).transform(behind)[0]
     assert offset[0] == pytest.approx(-1.5)
+
+
+def test_turn_features():
+    c = columns(**{**BASE, "phi": 0.5, "phi_g": -2.0, "y_g": 1.0})
+    f = PoseFeatures(turn_features=True)
+    out = dict(zip(f.names, f.transform(c)[0]))
+    assert out["abs_angle_at"] == pytest.approx(abs(out["angle_at"]))
+    assert out["heading_change"] == pytest.approx(2.5)
