@@ -41,3 +41,20 @@ def test_action_models_run_then_reuse(tmp_path, tracking_overrides, capsys):
     rules = client.download_artifacts(versions[0].run_id, "model_rules.txt", str(tmp_path / "rules"))
     text = open(rules).read()
     assert "IF" in text and "THEN" in text and "[n=" in text
+
+
+def test_collection_stops_once_the_test_error_is_stable(tmp_path, tracking_overrides, capsys):
+    overrides = tracking_overrides + [
+        "robot=powercube",
+        "scenario=action_models",
+        "robot.actions.reach.n_train=40",
+        "collection.until_stable=true",
+        "collection.batch_episodes=8",
+        "collection.tolerance=10.0",  # any change counts as stable: stop after patience rounds
+        "collection.patience=1",
+        "collection.chunk_size=8",
+    ]
+    assert main(compose_config(overrides)) == 0
+    out = capsys.readouterr().out
+    row = [line for line in out.splitlines() if line.strip().startswith("powercube")][0]
+    assert row.split()[2] == "16"  # two rounds of 8 episodes, not the 40 allowed

@@ -1,0 +1,57 @@
+"""Paired evaluation on the real PowerCube arm: same seed -> same result for any worker count."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from hri_pipeline.pipeline.evaluation import EpisodeJob, ExecutionSetup, outcomes_table, paired_comparison, run_parallel
+from hri_pipeline.pipeline.tasks import letter_plan
+
+
+def profile_time(columns):
+    """A stand-in duration model: per joint, distance at a cruise speed plus the time to brake
+    from and accelerate to the waypoint velocities (both joints: the slower counts)."""
+    out = []
+    for j, (v, a) in enumerate(((0.9, 1.5), (1.2, 2.5)), start=1):
+        dq = np.abs(np.asarray(columns[f"q{j}_g"]) - np.asarray(columns[f"q{j}"]))
+        qd, qg = np.abs(np.asarray(columns[f"qd{j}"])), np.abs(np.asarray(columns[f"qd{j}_g"]))
+        out.append(dq / v + (v - qd) ** 2 / (2 * a * v) + (v - qg) ** 2 / (2 * a * v))
+    return np.maximum(*out)
+
+
+SETUP = ExecutionSetup(
+    world={"_target_": "hri_pipeline.sim.arm.PowerCubeArmWorld"},
+    skills={"reach": {"_target_": "hri_pipeline.skills.reach.Reach"}},
+    optimizer={"_target_": "hri_pipeline.optimization.genetic.GeneticOptimizer"},
+    predictors={"reach": profile_time},
+    validity={},
+    seed=3,
+)
+LETTERS = [
+    letter_plan("L", [[0.0, 0.9], [0.0, 0.2], [0.0, -0.5], [0.8, -0.5]], [0.9, 1.2]),
+    letter_plan("U", [[-0.6, 0.8], [-0.5, -0.4], [0.5, -0.4], [0.6, 0.8]], [0.9, 1.2]),
+]
+
+
+def jobs():
+    out = []
+    for i, plan in enumerate(LETTERS):
+        out.append(EpisodeJob(i, plan, "baseline", {n: 0.0 for n in plan.free_names}))
+        out.append(EpisodeJob(i, plan, "refined"))
+    return out
+
+
+def test_same_results_for_one_and_two_workers():
+    one = outcomes_table(run_parallel(SETUP, jobs(), workers=1, label="t", show_progress=False, batch=1))
+    two = outcomes_table(run_parallel(SETUP, jobs(), workers=2, label="t", show_progress=False, batch=1))
+    pd.testing.assert_frame_equal(one.drop(columns="refine_wall_s"), two.drop(columns="refine_wall_s"))
+    assert one["success"].all()
+
+
+def test_refined_waypoint_velocities_draw_faster_than_stopping():
+    table = outcomes_table(run_parallel(SETUP, jobs(), workers=1, label="t", show_progress=False))
+    comparison = paired_comparison(table, "baseline", "refined")
+    assert comparison.n == 2
+    assert comparison.mean_refined_s < comparison.mean_baseline_s
+    refined = table[table["mode"] == "refined"]
+    assert (refined.filter(like="free.").abs().to_numpy() > 0.05).any()
