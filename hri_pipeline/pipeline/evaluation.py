@@ -44,6 +44,7 @@ class EpisodeJob:
     mode: str
     baseline: Mapping[str, float] | None = None
     setup: tuple[str, Mapping[str, float]] | None = None
+    belief: Mapping[str, float] | None = None
 
 
 def _rngs(seed: int, episode: int) -> tuple[np.random.Generator, np.random.Generator]:
@@ -66,6 +67,7 @@ def run_episodes(
             outcome = execute_plan(
                 world, skills, job.plan, setup.predictors, job.mode, optimizer, noise_rng, optimizer_rng,
                 baseline=job.baseline, validity=setup.validity, record_trajectory=record_trajectory, setup=job.setup,
+                belief=job.belief,
             )
             out.append((job.episode, job.mode, outcome))
     finally:

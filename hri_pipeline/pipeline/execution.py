@@ -71,14 +71,19 @@ def execute_plan(
     validity: Mapping[str, Validity] | None = None,
     record_trajectory: bool = False,
     setup: tuple[str, Mapping[str, float]] | None = None,
+    belief: Mapping[str, float] | None = None,
 ) -> ChainOutcome:
     """Reset the world to the episode's start, then run each step; ``mode="baseline"`` uses
     the fixed ``baseline`` values for the free parameters instead of optimising. The start is
-    the ``reset_to`` of ``setup`` (skill, parameters) or, by default, of the first step."""
+    the world laid out as ``belief`` (``world.apply_belief``) when given, else the
+    ``reset_to`` of ``setup`` (skill, parameters) or, by default, of the first step."""
     low, high = plan.bounds
     start_values = fixed_values(plan, baseline) if mode == "baseline" else (low + high) / 2.0
-    setup_skill, setup_params = setup or (plan.steps[0].skill, plan.parameters_for(start_values)[0])
-    skills[setup_skill].reset_to(world, setup_params)
+    if belief is not None:
+        world.apply_belief(belief)
+    else:
+        setup_skill, setup_params = setup or (plan.steps[0].skill, plan.parameters_for(start_values)[0])
+        skills[setup_skill].reset_to(world, setup_params)
     pinned: dict[str, float] = {}
     records, trajectories = [], []
     values = start_values.copy()

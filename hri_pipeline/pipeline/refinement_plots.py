@@ -101,13 +101,13 @@ def top_down_figure(results: Sequence[tuple[int, str, Any]], modes: tuple[str, s
     return figure
 
 
-def log_scenario_figures(ctx, setup: ExecutionSetup, tasks, results, base_mode: str, refined_mode: str) -> None:
+def log_scenario_figures(ctx, setup: ExecutionSetup, tasks, beliefs, results, base_mode: str, refined_mode: str) -> None:
     """Search space of the first episode and trajectories of a few episodes."""
     s = ctx.scenario_settings
     figure_spec = s.get("figures") or {}
     n_show = int(figure_spec.get("n_trajectories", 3))
     shown = list(range(min(n_show, len(tasks))))
-    jobs = [EpisodeJob(e, tasks[e], m, _baseline_of(results, e, m)) for e in shown for m in (base_mode, refined_mode)]
+    jobs = [EpisodeJob(e, tasks[e], m, _baseline_of(results, e, m), belief=beliefs[e]) for e in shown for m in (base_mode, refined_mode)]
     recorded = run_episodes(setup, jobs, record_trajectory=True)
     if s.get("tasks") == "letters":
         figure = letters_figure(recorded, [tasks[e] for e in shown], (base_mode, refined_mode))

@@ -12,13 +12,13 @@ and a fixed pitch below the horizontal (the world's ``tool_pitch_rad``):
   time-optimal joint profile under the arm's speed/acceleration limits
   (``joint_trajectory.plan_synchronised``) fed to the joint servos at the physics rate, until
   the measured joints have settled at the goal. Touching a table is a ``collision``.
-* ``reach``: stow pose -> pre-grasp (``approach_m`` before the grasp point). Table I's
+* ``reach``: stow pose -> pre-grasp (``approach_m`` above the grasp point). Table I's
   "B21 reach".
-* ``pick_up``: reach, approach, grasp (the world's fixed-constraint gripper closes if the tool
+* ``pick_up``: reach, descend, grasp (the world's fixed-constraint gripper closes if the tool
   point is within ``grasp_tolerance_m`` of the cup's grasp point), lift, back to the stow
   (carry) pose; success iff the cup is held at the end.
-* ``put_down``: from the carry pose to ``lift_m`` above the spot, lower, release, retract
-  horizontally, back to stow; success iff the cup then stands upright at the spot (checked at
+* ``put_down``: from the carry pose to ``lift_m`` above the spot, lower, release, lift off
+  by ``approach_m``, back to stow; success iff the cup then stands upright at the spot (checked at
   least ``settle_s`` after the release).
 """
 
@@ -42,6 +42,7 @@ from hri_pipeline.skills.joint_trajectory import plan_synchronised
 
 MANIPULATION_PARAMETERS = ("x", "y", "phi", "obj_x", "obj_y", "obj_z")
 BASE_STATE = ("x", "y", "phi")
+SPOT_BEHIND_EDGE_M = 0.25
 FAILURE_GRASP_MISSED = "grasp_missed"
 FAILURE_NOT_HOLDING = "not_holding"
 FAILURE_DROPPED = "dropped"
@@ -189,13 +190,16 @@ class _ManipulationSkill:
         return {"x": s.x, "y": s.y, "phi": s.phi}
 
     def reset_to(self, world: KitchenWorld, params: Mapping[str, float]) -> None:
-        """Base at (x, y, phi), arm stowed, the first table under the target point (the point
-        at the table's centre in x and 0.075 m before its centre in y), a cup at the point."""
+        """Base at (x, y, phi), arm stowed, the first table under the target point (centred in
+        x; the point 0.25 m behind the near edge, the closest a spot may be by the binding
+        spec, so the base keeps the clearance to the edge it has in the scenarios), a cup at
+        the point (in the hand for put_down)."""
         check_params(self, params)
         world.reset_episode()
         world.prepare_goto_pose()
         table = world.table_names[0]
-        world.place_table(table, params["obj_x"], params["obj_y"] + 0.075)
+        depth_m = world.table_size_m[1]
+        world.place_table(table, params["obj_x"], params["obj_y"] + 0.5 * depth_m - SPOT_BEHIND_EDGE_M)
         world.set_robot_state(params["x"], params["y"], params["phi"])
         self._place_cup(world, world.cup_names[0], params)
 
@@ -227,7 +231,7 @@ class Reach(_ManipulationSkill):
         world.begin_episode(rng)
         start_s = world.time_s
         g = approach_geometry(world, params, rng)
-        failure = self.arm.move_tool(world, g.offset(back_m=self.approach_m), g.yaw_rad, rng)
+        failure = self.arm.move_tool(world, g.offset(up_m=self.approach_m), g.yaw_rad, rng)
         return self._outcome(world, start_s, failure)
 
 
@@ -254,7 +258,7 @@ class PickUp(_ManipulationSkill):
             return FAILURE_GRASP_MISSED
         cup = world.nearest_cup(np.array((params["obj_x"], params["obj_y"], params["obj_z"])))
         g = approach_geometry(world, params, rng)
-        for target in (g.offset(back_m=self.approach_m), g.offset()):
+        for target in (g.offset(up_m=self.approach_m), g.offset()):
             failure = self.arm.move_tool(world, target, g.yaw_rad, rng)
             if failure is not None:
                 return failure
@@ -301,7 +305,7 @@ class PutDown(_ManipulationSkill):
                 return failure
         world.release()
         released_s = world.time_s
-        failure = self.arm.move_tool(world, g.offset(back_m=self.approach_m, up_m=clearance_m), g.yaw_rad, rng)
+        failure = self.arm.move_tool(world, g.offset(up_m=self.approach_m + clearance_m), g.yaw_rad, rng)
         failure = failure or self.arm.move_joints(world, world.rest_q_rad, rng)
         if failure is not None:
             return failure

@@ -25,19 +25,22 @@ from hri_pipeline.pipeline.tasks import letter_plan, letter_waypoints, sample_be
 from hri_pipeline.planning import InstantiatedPlan, instantiate as instantiate_plan, load_bindings
 
 
-def build_tasks(ctx: RunContext) -> list[InstantiatedPlan]:
-    """One instantiated plan per evaluation episode."""
+def build_tasks(ctx: RunContext) -> tuple[list[InstantiatedPlan], list[dict[str, float] | None]]:
+    """One instantiated plan per evaluation episode, and the belief that lays out its world
+    (for scenarios with ``apply_belief: true``; else the first step's ``reset_to`` does)."""
     s = ctx.scenario_settings
     if s.get("tasks") == "letters":
-        return [
+        plans = [
             letter_plan(name, letter_waypoints(stroke, s["letter_space"]), s["velocity_limits"])
             for name, stroke in s["letters"].items()
         ]
+        return plans, [None] * len(plans)
     beliefs = sample_beliefs(s["belief_sampler"], ctx.seed, int(s["n_episodes"]))
     planned = plan_task(ctx, {**beliefs[0]})  # search once; the plan's structure is belief-free
     bindings = load_bindings(str(project_path(s["pddl"]["bindings"])))
     skills = skill_parameters(ctx)
-    return [instantiate_plan(planned.result, bindings, b, skills, links=planned.links) for b in beliefs]
+    plans = [instantiate_plan(planned.result, bindings, b, skills, links=planned.links) for b in beliefs]
+    return plans, (beliefs if s.get("apply_belief") else [None] * len(plans))
 
 
 def predictors_for(ctx: RunContext, skills: Sequence[str]) -> dict[str, Any]:
@@ -63,14 +66,14 @@ def baseline_values(plan: InstantiatedPlan, value: float) -> dict[str, float]:
     return {name: float(np.clip(value, f.low, f.high)) for name, f in zip(plan.free_names, plan.free_parameters)}
 
 
-def oracle_jobs(tasks: Sequence[InstantiatedPlan], n_episodes: int, points: int) -> list[EpisodeJob]:
+def oracle_jobs(tasks: Sequence[InstantiatedPlan], beliefs: Sequence, n_episodes: int, points: int) -> list[EpisodeJob]:
     """Brute force: every grid combination of the free parameters, executed as fixed values."""
     jobs = []
     for episode, plan in enumerate(tasks[:n_episodes]):
         low, high = plan.bounds
         axes = [np.linspace(lo, hi, points) for lo, hi in zip(low, high)]
         for combo in itertools.product(*axes):
-            jobs.append(EpisodeJob(episode, plan, "baseline", dict(zip(plan.free_names, map(float, combo)))))
+            jobs.append(EpisodeJob(episode, plan, "baseline", dict(zip(plan.free_names, map(float, combo))), belief=beliefs[episode]))
     return jobs
 
 
@@ -80,7 +83,7 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
         run_plan_stage(ctx, s["example_belief"])
     if not ({"train", "evaluate"} & set(stages)):
         return
-    tasks = build_tasks(ctx)
+    tasks, beliefs = build_tasks(ctx)
     skills = _skills_in(tasks)
     predictors = predictors_for(ctx, skills)
     if "evaluate" not in stages:
@@ -97,8 +100,9 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
     value = float(s.get("baseline_value", 0.0))
     jobs = []
     for episode, plan in enumerate(tasks):
-        jobs.append(EpisodeJob(episode, plan, base_mode, baseline_values(plan, value) if base_mode == "baseline" else None))
-        jobs.append(EpisodeJob(episode, plan, refined_mode))
+        fixed = baseline_values(plan, value) if base_mode == "baseline" else None
+        jobs.append(EpisodeJob(episode, plan, base_mode, fixed, belief=beliefs[episode]))
+        jobs.append(EpisodeJob(episode, plan, refined_mode, belief=beliefs[episode]))
     results = run_parallel(setup, jobs, ctx.workers, f"evaluate {ctx.scenario}", ctx.show_progress)
     table = outcomes_table(results)
     comparison = paired_comparison(table, base_mode, refined_mode)
@@ -122,20 +126,20 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
     print(f"\nTable III ({ctx.scenario}, simulated):\n{summary.to_string(index=False)}")
     print(f"refinement wall time per optimisation: median {metrics['eval/refine_wall_median_s'] * 1000:.1f} ms, "
           f"p95 {metrics['eval/refine_wall_p95_s'] * 1000:.1f} ms")
-    _oracle(ctx, setup, tasks, table, base_mode, refined_mode)
-    refinement_plots.log_scenario_figures(ctx, setup, tasks, results, base_mode, refined_mode)
+    _oracle(ctx, setup, tasks, beliefs, table, base_mode, refined_mode)
+    refinement_plots.log_scenario_figures(ctx, setup, tasks, beliefs, results, base_mode, refined_mode)
 
 
 def _refinement_wall_times(results, mode: str) -> list[float]:
     return [s.refine_wall_s for _, m, o in results if m == mode for s in o.steps if s.refine_wall_s > 0]
 
 
-def _oracle(ctx: RunContext, setup: ExecutionSetup, tasks, table: pd.DataFrame, base_mode: str, refined_mode: str) -> None:
+def _oracle(ctx: RunContext, setup: ExecutionSetup, tasks, beliefs, table: pd.DataFrame, base_mode: str, refined_mode: str) -> None:
     spec = ctx.scenario_settings.get("oracle") or {}
     n, points = int(spec.get("n_episodes", 0)), int(spec.get("points_per_parameter", 0))
     if n <= 0 or points <= 0:
         return
-    results = run_parallel(setup, oracle_jobs(tasks, n, points), ctx.workers, "oracle (grid in simulation)", ctx.show_progress)
+    results = run_parallel(setup, oracle_jobs(tasks, beliefs, n, points), ctx.workers, "oracle (grid in simulation)", ctx.show_progress)
     best: dict[int, float] = {}
     for episode, _, outcome in results:
         if outcome.success:
