@@ -38,6 +38,8 @@ models:                        # approach_ball is goto_pose towards the pose beh
   approach_ball:
     action: goto_pose
     features: {goal_offset_m: 0.406}   # = robot.actions.approach_ball.features.goal_offset_m
+failure_models:                # skill -> action whose failure model marks INVALID subgoals
+  approach_ball: approach_ball
 oracle:                        # brute-force execution of a grid over the free parameters
   n_episodes: 10
   points_per_parameter: 8

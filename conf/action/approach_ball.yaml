@@ -6,7 +6,8 @@ defaults:
   - _self_
 
 name: approach_ball
-failure_model: true     # a classifier of success, not a duration model, is learned for it
+failure_model: true     # a classifier of success is learned for it ...
+duration_model: false   # ... its duration is predicted by goto_pose's model (see the scenarios)
 skill:
   _target_: hri_pipeline.skills.approach_ball.ApproachBall
   ball_gap_m: 0.03

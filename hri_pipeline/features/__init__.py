@@ -1,8 +1,9 @@
 """Feature spaces (task context + parameters -> features); no other hri_pipeline imports."""
 
 from hri_pipeline.features.base import FeatureSpace, RawFeatures, wrap_angle
+from hri_pipeline.features.base_frame import TargetInBaseFrame
 from hri_pipeline.features.goal_frame import GoalFrameFeatures
 from hri_pipeline.features.joint import JointFeatures
 from hri_pipeline.features.pose import PoseFeatures
 
-__all__ = ["FeatureSpace", "GoalFrameFeatures", "JointFeatures", "PoseFeatures", "RawFeatures", "wrap_angle"]
+__all__ = ["FeatureSpace", "GoalFrameFeatures", "JointFeatures", "PoseFeatures", "RawFeatures", "TargetInBaseFrame", "wrap_angle"]

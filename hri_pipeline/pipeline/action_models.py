@@ -184,5 +184,5 @@ def _log_model_figures(ctx: RunContext, spec: ActionSpec, model: Any, features: 
             DurationPredictor(model, features), p["vary"], float(p["low"]), float(p["high"]),
             dict(p.get("fixed", {})), f"{ctx.robot} {spec.name}", p.get("label"),
         )
-        ctx.tracker.log_figure(figure, f"figures/{spec.name}_prediction_over_{p.get('label', p['vary'])}.png")
+        ctx.tracker.log_figure(figure, f"figures/{spec.name}_prediction_over_{p['vary']}.png")
         plots.close(figure)

@@ -21,6 +21,7 @@ class ActionSpec:
     n_train: int
     plot: Mapping[str, Any] = field(default_factory=dict)
     failure_model: bool = False
+    duration_model: bool = True
     test_episodes: int | None = None
 
     @property

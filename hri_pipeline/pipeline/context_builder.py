@@ -44,6 +44,7 @@ def action_specs(cfg: DictConfig) -> dict[str, ActionSpec]:
             n_train=int(action.get("n_train", 1)),
             plot=action.get("plot") or {},
             failure_model=bool(action.get("failure_model", False)),
+            duration_model=bool(action.get("duration_model", True)),
             test_episodes=int(action["n_test"]) if action.get("n_test") else None,
         )
     return specs

@@ -6,6 +6,7 @@ A sampler spec maps each skill parameter to a distribution::
     v: {value: 0.0}                  # fixed
     phi_g: {low: -3.1416, high: 3.1416}
     x_g: {like: x}                   # same distribution as another parameter
+    cup1.x: {plus: table_a.x, low: -0.3, high: 0.3}   # another value plus a uniform offset
 
 Episode ``i`` of split ``s`` draws its parameters and its execution noise from one generator
 seeded by ``(seed, split, i)``, so the dataset does not depend on how episodes are spread over
@@ -24,11 +25,12 @@ SPLITS = {"train": 0, "test": 1, "eval": 2}
 
 @dataclass(frozen=True)
 class Distribution:
-    """Uniform on [low, high]; ``low == high`` is a fixed value."""
+    """Uniform on [low, high] (``low == high``: a fixed value), plus the value of ``plus``."""
 
     name: str
     low: float
     high: float
+    plus: str | None = None
 
     def __post_init__(self) -> None:
         if not (np.isfinite(self.low) and np.isfinite(self.high)):
@@ -54,13 +56,37 @@ def parse_sampler(spec: Mapping[str, Mapping[str, Any]], parameters: tuple[str, 
                 raise KeyError(f"sampler.{name}.like refers to {other!r}, which is missing or circular")
             base = resolve(other, seen + (name,))
             return Distribution(name, base.low, base.high)
+        plus = entry.get("plus")
+        if plus is not None and (plus not in spec or plus == name):
+            raise KeyError(f"sampler.{name}.plus refers to {plus!r}, which is not sampled")
         if "value" in entry:
-            return Distribution(name, float(entry["value"]), float(entry["value"]))
+            return Distribution(name, float(entry["value"]), float(entry["value"]), plus)
         if "low" not in entry or "high" not in entry:
             raise KeyError(f"sampler.{name} needs low/high, value or like; got {dict(entry)}")
-        return Distribution(name, float(entry["low"]), float(entry["high"]))
+        return Distribution(name, float(entry["low"]), float(entry["high"]), plus)
 
-    return tuple(resolve(p) for p in parameters)
+    return _dependency_order(tuple(resolve(p) for p in parameters))
+
+
+def _dependency_order(distributions: tuple[Distribution, ...]) -> tuple[Distribution, ...]:
+    """Parameters that others are relative to come first; a cycle is an error."""
+    by_name = {d.name: d for d in distributions}
+    ordered: list[Distribution] = []
+    visiting: set[str] = set()
+
+    def visit(d: Distribution) -> None:
+        if d in ordered:
+            return
+        if d.name in visiting:
+            raise KeyError(f"sampler.{d.name}: circular 'plus' references")
+        visiting.add(d.name)
+        if d.plus is not None:
+            visit(by_name[d.plus])
+        ordered.append(d)
+
+    for d in distributions:
+        visit(d)
+    return tuple(ordered)
 
 
 def episode_rng(seed: int, split: str, index: int) -> np.random.Generator:
@@ -70,4 +96,8 @@ def episode_rng(seed: int, split: str, index: int) -> np.random.Generator:
 
 def sample_parameters(distributions: tuple[Distribution, ...], rng: np.random.Generator) -> dict[str, float]:
     """One task context: a value per parameter."""
-    return {d.name: float(rng.uniform(d.low, d.high)) if d.high > d.low else d.low for d in distributions}
+    values: dict[str, float] = {}
+    for d in distributions:
+        draw = float(rng.uniform(d.low, d.high)) if d.high > d.low else d.low
+        values[d.name] = draw + (values[d.plus] if d.plus is not None else 0.0)
+    return values

@@ -1,12 +1,17 @@
 """``dribble_ball``: move the ball held at the bar from (x, y) to (x_g, y_g).
 
 Parameters ``x, y`` and ``x_g, y_g`` are BALL positions (so approach_ball's goal is
-dribble_ball's start), ``phi, phi_g`` robot headings, ``v, v_g`` robot speeds. The goto_pose
-controller runs on the robot centre behind the ball, with dribbling limits: slower, gentle
-acceleration and a cap on |v * omega|, so turning with the ball is slow and costly (which is
-what makes the angle of approach matter for the next step). The ball is held by a
-point-to-point constraint of small ``max_force_n``; when it drifts more than
-``ball_lost_m`` from the bar the constraint is removed and the step fails with ``ball_lost``.
+dribble_ball's start), ``phi, phi_g`` robot headings, ``v, v_g`` robot speeds. The robot
+centre behind the ball follows a path planned once at the start: the shortest Dubins path
+(forward only, turning radius at least ``turn_radius_m``) from its pose to the goal pose, with
+a speed profile planned along it (``v_max``, gentle acceleration/braking, and on the arcs the
+speed at which |v * omega| stays under the lateral-acceleration cap). Turning with the ball is
+therefore slow and costly (which is what makes the angle of approach matter for the next
+step), and the duration is a smooth, repeatable function of the task: noise only perturbs the
+tracking, which a path-following law corrects without changing the plan. If tracking ends
+off the goal, goto_pose's polar controller finishes. The ball is held by a point-to-point
+constraint of small ``max_force_n``; when it drifts more than ``ball_lost_m`` from the bar the
+constraint is removed and the step fails with ``ball_lost``.
 """
 
 from __future__ import annotations
@@ -25,7 +30,190 @@ from hri_pipeline.skills.pose_control import (
     PolarGains,
     PolarPoseController,
     PoseTolerance,
+    State,
+    wrap,
 )
+
+_TWO_PI = 2.0 * math.pi
+
+
+def _mod2pi(angle: float) -> float:
+    return angle % _TWO_PI
+
+
+def _dubins_words(alpha: float, beta: float, d: float) -> list[tuple[str, tuple[float, float, float]]]:
+    """Normalised segment lengths of the six Dubins words (turn radius 1), where valid."""
+    sa, sb, ca, cb = math.sin(alpha), math.sin(beta), math.cos(alpha), math.cos(beta)
+    cab = math.cos(alpha - beta)
+    words = []
+    p2 = 2.0 + d * d - 2.0 * cab + 2.0 * d * (sa - sb)
+    if p2 >= 0.0:
+        tmp = math.atan2(cb - ca, d + sa - sb)
+        words.append(("LSL", (_mod2pi(-alpha + tmp), math.sqrt(p2), _mod2pi(beta - tmp))))
+    p2 = 2.0 + d * d - 2.0 * cab + 2.0 * d * (sb - sa)
+    if p2 >= 0.0:
+        tmp = math.atan2(ca - cb, d - sa + sb)
+        words.append(("RSR", (_mod2pi(alpha - tmp), math.sqrt(p2), _mod2pi(-beta + tmp))))
+    p2 = -2.0 + d * d + 2.0 * cab + 2.0 * d * (sa + sb)
+    if p2 >= 0.0:
+        p = math.sqrt(p2)
+        tmp = math.atan2(-ca - cb, d + sa + sb) - math.atan2(-2.0, p)
+        words.append(("LSR", (_mod2pi(-alpha + tmp), p, _mod2pi(-_mod2pi(beta) + tmp))))
+    p2 = d * d - 2.0 + 2.0 * cab - 2.0 * d * (sa + sb)
+    if p2 >= 0.0:
+        p = math.sqrt(p2)
+        tmp = math.atan2(ca + cb, d - sa - sb) - math.atan2(2.0, p)
+        words.append(("RSL", (_mod2pi(alpha - tmp), p, _mod2pi(beta - tmp))))
+    tmp = (6.0 - d * d + 2.0 * cab + 2.0 * d * (sa - sb)) / 8.0
+    if abs(tmp) <= 1.0:
+        p = _mod2pi(_TWO_PI - math.acos(tmp))
+        t = _mod2pi(alpha - math.atan2(ca - cb, d - sa + sb) + 0.5 * p)
+        words.append(("RLR", (t, p, _mod2pi(alpha - beta - t + p))))
+    tmp = (6.0 - d * d + 2.0 * cab + 2.0 * d * (sb - sa)) / 8.0
+    if abs(tmp) <= 1.0:
+        p = _mod2pi(_TWO_PI - math.acos(tmp))
+        t = _mod2pi(-alpha - math.atan2(ca - cb, d + sa - sb) + 0.5 * p)
+        words.append(("LRL", (t, p, _mod2pi(_mod2pi(beta) - alpha - t + p))))
+    return words
+
+
+def _sample_word(start: State, word: str, lengths: tuple[float, float, float], radius: float, step: float) -> np.ndarray:
+    """Points (x, y, heading, curvature) every ~``step`` metres along a Dubins word."""
+    x, y, phi = start[0], start[1], start[2]
+    rows = [(x, y, phi, 0.0)]
+    for kind, length in zip(word, lengths):
+        seg = length * radius if kind != "S" else length * radius
+        if seg <= 1e-9:
+            continue
+        n = max(1, int(math.ceil(seg / step)))
+        k = 0.0 if kind == "S" else (1.0 if kind == "L" else -1.0) / radius
+        x0, y0, phi0 = x, y, phi
+        for i in range(1, n + 1):
+            s = seg * i / n
+            if k == 0.0:
+                x, y, phi = x0 + s * math.cos(phi0), y0 + s * math.sin(phi0), phi0
+            else:
+                phi = phi0 + k * s
+                x = x0 + (math.sin(phi) - math.sin(phi0)) / k
+                y = y0 - (math.cos(phi) - math.cos(phi0)) / k
+            rows.append((x, y, phi, k))
+    return np.asarray(rows, dtype=float)
+
+
+def dubins_path(start: State, goal: State, radius: float, step: float = 0.02) -> np.ndarray:
+    """The shortest forward-only path of turning radius ``radius`` from ``start`` to ``goal``
+    (poses x, y, heading) as rows (x, y, heading, curvature), about ``step`` m apart."""
+    dx, dy = goal[0] - start[0], goal[1] - start[1]
+    theta = math.atan2(dy, dx)
+    d = math.hypot(dx, dy) / radius
+    alpha, beta = _mod2pi(start[2] - theta), _mod2pi(goal[2] - theta)
+    best: np.ndarray | None = None
+    best_len = math.inf
+    for word, lengths in sorted(_dubins_words(alpha, beta, d), key=lambda w: sum(w[1])):
+        if sum(lengths) >= best_len:
+            break
+        pts = _sample_word(start, word, lengths, radius, step)
+        end = pts[-1]
+        if math.hypot(end[0] - goal[0], end[1] - goal[1]) < 1e-4 and abs(wrap(end[2] - goal[2])) < 1e-4:
+            best, best_len = pts, sum(lengths)
+    if best is None:  # degenerate: straight line (never expected)
+        best = _sample_word(start, "SSS", (d, 0.0, 0.0), radius, step)
+    return best
+
+
+class PathDribbleController:
+    """Plans a Dubins path with a speed profile once per episode and tracks it; goto_pose's
+    polar controller (same limits) does the final alignment if tracking ends off the goal."""
+
+    def __init__(
+        self,
+        limits: MotionLimits,
+        tolerance: PoseTolerance,
+        turn_radius_m: float = 0.5,
+        brake_decel_mps2: float | None = None,
+        k_lateral: float = 4.0,
+        k_heading: float = 2.5,
+        replan_m: float = 0.4,
+    ) -> None:
+        self.limits = limits
+        self.tolerance = tolerance
+        self.turn_radius_m = turn_radius_m
+        self.brake_decel_mps2 = brake_decel_mps2 if brake_decel_mps2 is not None else limits.a_max_mps2
+        self.k_lateral = k_lateral
+        self.k_heading = k_heading
+        self.replan_m = replan_m
+        self.fallback = PolarPoseController(limits, PolarGains(), tolerance)
+        self.reset()
+
+    def reset(self, v_mps: float = 0.0) -> None:
+        self._v0 = v_mps
+        self._v_cmd = v_mps
+        self._path: np.ndarray | None = None
+        self._index = 0
+        self._finishing = False
+        self.fallback.reset(v_mps)
+
+    def reached(self, state: State, goal: State) -> bool:
+        return self.fallback.reached(state, goal)
+
+    # -- planning --------------------------------------------------------------------------
+    def plan(self, state: State, goal: State) -> None:
+        path = dubins_path(state, goal, self.turn_radius_m)
+        steps = np.hypot(np.diff(path[:, 0]), np.diff(path[:, 1]))
+        s = np.concatenate([[0.0], np.cumsum(steps)])
+        lim = self.limits
+        cap = np.full(len(path), lim.v_max_mps)
+        curved = np.abs(path[:, 3]) > 1e-9
+        cap[curved] = np.minimum(cap[curved], np.sqrt(lim.lateral_accel_max_mps2 / np.abs(path[curved, 3])))
+        cap[curved] = np.minimum(cap[curved], lim.omega_max_radps / np.abs(path[curved, 3]))
+        # a curvature change is anticipated one point early (the arc's cap holds at its start)
+        cap[:-1] = np.minimum(cap[:-1], cap[1:])
+        v = cap.copy()
+        v[-1] = min(v[-1], goal[3])
+        for i in range(len(v) - 2, -1, -1):  # braking (backward pass)
+            v[i] = min(v[i], math.sqrt(v[i + 1] ** 2 + 2.0 * self.brake_decel_mps2 * steps[i]))
+        v[0] = min(v[0], max(self._v_cmd, 0.0))
+        for i in range(1, len(v)):  # acceleration (forward pass)
+            v[i] = min(v[i], math.sqrt(v[i - 1] ** 2 + 2.0 * lim.a_max_mps2 * steps[i - 1]))
+        self._path, self._s, self._speed, self._index = path, s, v, 0
+
+    # -- tracking --------------------------------------------------------------------------
+    def command(self, state: State, goal: State, dt_s: float) -> tuple[float, float]:
+        if self._finishing:
+            return self._ramp(*self.fallback.command(state, goal, dt_s), dt_s)
+        if self._path is None:
+            self.plan(state, goal)
+        path = self._path
+        lo, hi = self._index, min(len(path), self._index + 40)
+        d2 = (path[lo:hi, 0] - state[0]) ** 2 + (path[lo:hi, 1] - state[1]) ** 2
+        i = lo + int(np.argmin(d2))
+        self._index = i
+        if math.sqrt(float(d2[i - lo])) > self.replan_m:
+            self._v_cmd = max(state[3], 0.0)
+            self.plan(state, goal)
+            return self.command(state, goal, dt_s)
+        if i >= len(path) - 1:
+            # the path is done but the goal tolerance is not met: polar controller finishes
+            self._finishing = True
+            self.fallback.reset(self._v_cmd)
+            return self.command(state, goal, dt_s)
+        px, py, ph, k = path[i]
+        c, s = math.cos(ph), math.sin(ph)
+        lateral = -(state[0] - px) * s + (state[1] - py) * c
+        heading_error = wrap(state[2] - ph)
+        # the speed a little ahead (covers the control latency), at least enough to creep on
+        j = min(len(path) - 1, i + 2)
+        v = max(float(self._speed[j]), 0.05 if goal[3] < 0.05 else float(self._speed[j]))
+        omega = v * k - self.k_lateral * max(v, 0.1) * lateral - self.k_heading * heading_error
+        return self._ramp(v, omega, dt_s)
+
+    def _ramp(self, v: float, omega: float, dt_s: float) -> tuple[float, float]:
+        lim = self.limits
+        omega = max(-lim.omega_max_radps, min(lim.omega_max_radps, omega))
+        dv = lim.a_max_mps2 * dt_s
+        v = max(0.0, min(lim.v_max_mps, v, self._v_cmd + dv), self._v_cmd - dv)
+        self._v_cmd = v
+        return v, omega
 
 
 class DribbleBall:
@@ -40,6 +228,7 @@ class DribbleBall:
         a_max_mps2: float = 0.5,
         omega_max_radps: float = 0.8,
         lateral_accel_max_mps2: float = 0.25,
+        turn_radius_m: float = 0.5,
         max_force_n: float = 1.0,
         ball_lost_m: float = 0.05,
         capture_m: float = 0.15,
@@ -52,10 +241,10 @@ class DribbleBall:
         self.ball_lost_m = ball_lost_m
         self.capture_m = capture_m
         self.timeout_s = timeout_s
-        self.controller = PolarPoseController(
+        self.controller = PathDribbleController(
             MotionLimits(v_max_mps, a_max_mps2, omega_max_radps, lateral_accel_max_mps2),
-            PolarGains(),
             PoseTolerance(position_tolerance_m, heading_tolerance_rad, speed_tolerance_mps),
+            turn_radius_m=turn_radius_m,
         )
 
     def start_state(self, world: SoccerWorld) -> dict[str, float]:

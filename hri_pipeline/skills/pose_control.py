@@ -102,6 +102,7 @@ class PolarPoseController:
         self._omega_cmd = 0.0
         self._via: State | None = None
         self._pursuit = False
+        self._aligning = False
 
     # -- predicates ------------------------------------------------------------------------
     def reached(self, state: State, goal: State) -> bool:
@@ -122,9 +123,17 @@ class PolarPoseController:
         rho = math.hypot(goal[0] - x, goal[1] - y)
         heading_error = wrap(goal[2] - phi)
         can_stop = self._can_stop_at(goal)
-        if rho <= self.tolerance.position_m and can_stop:
-            self._via = None  # final alignment: turn in place
+        tol = self.tolerance.position_m
+        if can_stop and (rho <= tol or (self._aligning and rho <= 2.0 * tol)):
+            # final alignment: turn in place; sticky (with hysteresis on the position) so that
+            # sensing noise at the tolerance circle cannot make it chatter with the pursuit
+            self._via = None
+            self._aligning = True
+            if abs(heading_error) <= 0.5 * self.tolerance.heading_rad and rho > tol:
+                # aligned but just outside the circle: creep onto the goal
+                return self._ramp(0.1, self.gains.k_turn * heading_error, dt_s)
             return self._ramp(0.0, self.gains.k_turn * heading_error, dt_s)
+        self._aligning = False
         badly_placed = rho < self.close_m and abs(heading_error) > self.close_heading_rad
         in_cone = self._in_approach_cone(state, goal)
         if can_stop and (self._pursuit or (rho < self.close_m and not in_cone)):

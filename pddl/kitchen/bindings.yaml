@@ -27,6 +27,8 @@ bind:
     ?l: {x: robot.x, y: robot.y, phi: robot.phi, v: robot.v}
   at:                           # a spot a cup stands on initially is where the cup is
     ?s: {x: "{c}.x", y: "{c}.y"}
+  clear:                        # a free spot to deliver to is where the belief says (spot_b1.x, ...)
+    ?s: {x: "{s}.x", y: "{s}.y"}
 
 constrain:
   near:                         # base pose in front of the table, stopped, roughly facing it
@@ -41,4 +43,4 @@ constrain:
       y: ["{t}.y - 0.25", "{t}.y + 0.1"]
       z: ["{t}.z", "{t}.z"]
 
-ignore: [clear, holding, handempty]
+ignore: [holding, handempty]

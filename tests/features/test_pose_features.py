@@ -98,3 +98,13 @@ def test_turn_features():
     out = dict(zip(f.names, f.transform(c)[0]))
     assert out["abs_angle_at"] == pytest.approx(abs(out["angle_at"]))
     assert out["heading_change"] == pytest.approx(2.5)
+
+
+def test_target_in_base_frame():
+    from hri_pipeline.features import TargetInBaseFrame
+
+    c = columns(x=1.0, y=1.0, phi=np.pi / 2, obj_x=1.0, obj_y=2.0, obj_z=0.6)
+    distance, bearing, forward, lateral = TargetInBaseFrame().transform(c)[0]
+    assert (distance, bearing, forward, lateral) == pytest.approx((1.0, 0.0, 1.0, 0.0), abs=1e-12)
+    c = columns(x=0.0, y=0.0, phi=0.0, obj_x=0.0, obj_y=-0.5, obj_z=0.6)
+    assert TargetInBaseFrame().transform(c)[0, 3] == pytest.approx(-0.5)  # to the right

@@ -34,3 +34,13 @@ def test_episode_rng_depends_on_seed_split_and_index_only():
     assert np.array_equal(a, episode_rng(3, "train", 7).uniform(size=4))
     assert not np.array_equal(a, episode_rng(3, "test", 7).uniform(size=4))
     assert not np.array_equal(a, episode_rng(3, "train", 8).uniform(size=4))
+
+
+def test_relative_distributions_are_sampled_after_what_they_depend_on():
+    spec = {"cup.x": {"plus": "table.x", "low": -0.1, "high": 0.1}, "table.x": {"low": 5.0, "high": 6.0}}
+    d = parse_sampler(spec, ("cup.x", "table.x"))
+    for i in range(50):
+        v = sample_parameters(d, np.random.default_rng(i))
+        assert abs(v["cup.x"] - v["table.x"]) <= 0.1 and 5 <= v["table.x"] <= 6
+    with pytest.raises(KeyError, match="circular"):
+        parse_sampler({"a": {"plus": "b", "value": 0}, "b": {"plus": "a", "value": 0}}, ("a", "b"))

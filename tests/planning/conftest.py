@@ -25,6 +25,7 @@ KITCHEN_BELIEF = {
     "table_b.x": -1.0, "table_b.y": 3.0, "table_b.z": 0.75,
     "cup1.x": 2.1, "cup1.y": 0.9, "cup1.z": 0.8,
     "cup2.x": 1.9, "cup2.y": 0.95, "cup2.z": 0.8,
+    "spot_b1.x": -1.1, "spot_b1.y": 3.0, "spot_b2.x": -0.8, "spot_b2.y": 3.05,
 }
 
 

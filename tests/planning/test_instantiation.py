@@ -68,11 +68,11 @@ def test_belief_changes_bound_values(soccer_plan, soccer_bindings):
 
 def test_kitchen_free_base_poses(kitchen_plan, kitchen_bindings):
     plan = instantiate(kitchen_plan, kitchen_bindings, KITCHEN_BELIEF, KITCHEN_SKILLS)
-    n_cups = kitchen_plan.actions.count("pickup")
     names = plan.free_names
     base = [f"base_{t}.{a}" for t in "ab" for a in ("x", "y", "phi")]
-    spots = [f"spot_b{i}.{a}" for i in range(1, n_cups + 1) for a in ("x", "y")]
-    assert sorted(names) == sorted(base + spots)
+    assert sorted(names) == sorted(base)  # cups and delivery spots are bound by the belief
+    put = [s for s in plan.steps if s.skill == "put_down"][0]
+    assert (put.bound["obj_x"], put.bound["obj_y"]) == (KITCHEN_BELIEF["spot_b1.x"], KITCHEN_BELIEF["spot_b1.y"])
     free = {f.name: f for f in plan.free_parameters}
     assert (free["base_a.x"].low, free["base_a.x"].high) == pytest.approx((1.6, 2.4))  # table_a.x -+ 0.4
     assert (free["base_b.y"].low, free["base_b.y"].high) == pytest.approx((2.0, 2.4))  # table_b.y - 1 .. -0.6
@@ -86,7 +86,8 @@ def test_kitchen_free_base_poses(kitchen_plan, kitchen_bindings):
     cup = pick.args[0]  # pyperplan's tie-breaking (hash seed) decides which cup goes first
     assert pick.bound == {"obj_x": KITCHEN_BELIEF[f"{cup}.x"], "obj_y": KITCHEN_BELIEF[f"{cup}.y"], "obj_z": 0.75}
     assert go_b.free["x"] == "base_a.x" and go_b.free["x_g"] == "base_b.x"
-    assert put.free["obj_x"] == f"{put.args[1]}.x" and put.bound["obj_z"] == 0.75
+    spot = put.args[1]
+    assert put.bound == {"obj_x": KITCHEN_BELIEF[f"{spot}.x"], "obj_y": KITCHEN_BELIEF[f"{spot}.y"], "obj_z": 0.75}
     x = np.array([(f.low + f.high) / 2 for f in plan.free_parameters])
     params = plan.parameters_for(x)
     assert params[1]["x"] == params[0]["x_g"] == pytest.approx(2.0)

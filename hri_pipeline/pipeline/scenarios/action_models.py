@@ -11,7 +11,7 @@ from hri_pipeline.pipeline.context import RunContext
 
 
 def _selected_actions(ctx: RunContext) -> list[str]:
-    names = ctx.scenario_settings.get("actions") or [n for n, a in ctx.actions.items() if not a.failure_model]
+    names = ctx.scenario_settings.get("actions") or [n for n, a in ctx.actions.items() if a.duration_model]
     for name in names:
         ctx.action(name)  # unknown action -> KeyError naming the robot's actions
     return list(names)

@@ -58,6 +58,12 @@ def predictors_for(ctx: RunContext, skills: Sequence[str]) -> dict[str, Any]:
     return out
 
 
+def failure_validity(ctx: RunContext, mapping: Mapping[str, str]) -> dict[str, Any]:
+    """Skill -> success predictor of the action whose failure model guards it (``pick_up``:
+    ``reach``'s reachability); refinement treats predicted failures as INVALID."""
+    return {skill: ensure_failure_model(ctx, ctx.action(action)).predictor for skill, action in mapping.items()}
+
+
 def _skills_in(tasks: Sequence[InstantiatedPlan]) -> list[str]:
     return sorted({step.skill for plan in tasks for step in plan.steps})
 
@@ -93,7 +99,7 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
         skills={name: ctx.action(name).collection.skill for name in skills},
         optimizer=ctx.optimizer,
         predictors=predictors,
-        validity={name: ensure_failure_model(ctx, ctx.action(name)).predictor for name in s.get("failure_models") or []},
+        validity=failure_validity(ctx, s.get("failure_models") or {}),
         seed=ctx.seed,
     )
     base_mode, refined_mode = str(s.get("baseline_mode", "greedy")), str(s.get("refined_mode", "refined"))

@@ -1,0 +1,16 @@
+# pick_up: reach for the cup from the base pose (x, y, phi), grasp it, lift it to the carry pose.
+defaults:
+  - /features@features: base_frame
+  - _self_
+
+name: pick_up
+skill:
+  _target_: hri_pipeline.skills.manipulation.PickUp
+n_train: 750
+sampler:                # the first table is placed under the target by reset_to (see the skill)
+  x: {low: -0.4, high: 0.4}          # base in front of the table's -y side, as pddl/kitchen/bindings.yaml
+  y: {low: -1.0, high: -0.6}
+  phi: {low: 0.9708, high: 2.1708}   # pi/2 +- 0.6: roughly facing the table
+  obj_x: {low: -0.3, high: 0.3}      # the cup (or spot) on the table top
+  obj_y: {low: -0.25, high: 0.1}
+  obj_z: {value: 0.625}              # table top height of the kitchen's tables
