@@ -15,8 +15,14 @@ n_train: 1000           # paper Table II: 1000 training episodes ...
 n_test: 1000            # ... and another 1000 to test
 features:
   goal_offset_m: 0.406  # pocket distance (0.376 m) + ball_gap_m: the robot's target behind the ball
-plot:                   # paper Fig. 6: predicted Fail/Success regions around the goal pose
-  extent_m: 3.0
+plot:
+  regions:              # paper Fig. 6: predicted Fail/Success by start position, ball at the origin
+    vary: [x, y]        # approached heading +x; one panel per start heading
+    low: [-3.0, -3.0]
+    high: [3.0, 3.0]
+    fixed: {v: 0.0, x_g: 0.0, y_g: 0.0, phi_g: 0.0, v_g: 0.0}
+    panels: {phi: [0.0, 1.5708, 3.14159, -1.5708]}
+    markers: [[0.0, 0.0, "o"]]
 sampler:
   x: {low: -4.5, high: 4.5}
   y: {low: -2.5, high: 2.5}

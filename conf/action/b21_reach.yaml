@@ -16,3 +16,11 @@ sampler:                # the first table is placed under the target by reset_to
   obj_x: {low: -0.3, high: 0.3}      # the cup (or spot) on the table top
   obj_y: {low: -0.25, high: 0.1}
   obj_z: {value: 0.625}              # table top height of the kitchen's tables
+plot:
+  regions:              # where the base may stand (facing +y) to reach a cup at the origin
+    vary: [x, y]
+    low: [-1.2, -1.4]
+    high: [1.2, 0.4]
+    fixed: {obj_x: 0.0, obj_y: 0.0, obj_z: 0.625}
+    panels: {phi: [1.5708, 0.9708, 2.1708]}
+    markers: [[0.0, 0.0, "o"]]

@@ -92,9 +92,10 @@ def ensure_failure_model(ctx: RunContext, spec: ActionSpec) -> TrainedClassifier
         ctx.tracker.log_metrics(metrics)
         table = confusion_table(observed, predicted)
         ctx.tracker.log_table(table, f"tables/table_II_{spec.name}.csv")
-        figure = failure_plots.regions_figure(model, features, float(spec.plot.get("extent_m", 3.0)), f"{ctx.robot} {spec.name}")
-        ctx.tracker.log_figure(figure, f"figures/{spec.name}_failure_regions.png")
-        failure_plots.close(figure)
+        if spec.plot.get("regions"):
+            figure = failure_plots.regions_figure(SuccessPredictor(model, features), spec.plot["regions"], f"{ctx.robot} {spec.name}")
+            ctx.tracker.log_figure(figure, f"figures/{spec.name}_failure_regions.png")
+            failure_plots.close(figure)
         figure = failure_plots.confusion_figure(table, f"{spec.name}: {100 * metrics['failure/accuracy']:.1f} % correct")
         ctx.tracker.log_figure(figure, f"figures/{spec.name}_confusion.png")
         failure_plots.close(figure)

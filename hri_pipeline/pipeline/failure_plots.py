@@ -3,7 +3,7 @@ and the confusion matrix (Table II)."""
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Mapping
 
 import matplotlib
 
@@ -13,29 +13,28 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 from matplotlib.colors import ListedColormap  # noqa: E402
 
-HEADINGS = (("facing the goal", None), ("along the goal heading", 0.0), ("against the goal heading", np.pi))
-
-
-def regions_figure(model: Any, features: Any, extent_m: float, title: str, resolution: int = 161):
-    """Predicted Success (green) / Fail (red) for start positions around a goal pose at the
-    origin heading +x, for three start headings; the goal (robot) is drawn as an arrow."""
-    xs = np.linspace(-extent_m, extent_m, resolution)
-    gx, gy = np.meshgrid(xs, xs)
-    figure, axes = plt.subplots(1, len(HEADINGS), figsize=(4.2 * len(HEADINGS), 4.0))
-    offset = float(getattr(features, "goal_offset_m", 0.0))
-    for axis, (label, heading) in zip(axes, HEADINGS):
-        phi = np.arctan2(-gy, -offset - gx) if heading is None else np.full_like(gx, heading)
-        columns = {"x": gx.ravel(), "y": gy.ravel(), "phi": phi.ravel(), "v": np.zeros(gx.size),
-                   "x_g": np.zeros(gx.size), "y_g": np.zeros(gx.size), "phi_g": np.zeros(gx.size), "v_g": np.zeros(gx.size)}
-        success = np.asarray(model.predict(features.transform(columns))).astype(float).reshape(gx.shape)
+def regions_figure(predictor: Any, spec: Mapping[str, Any], title: str, resolution: int = 161):
+    """Predicted Success (green) / Fail (red) over two action parameters (``spec.vary``, from
+    ``spec.low`` to ``spec.high``) with the others ``spec.fixed``; one panel per value of
+    ``spec.panels`` (e.g. the start heading). Paper Fig. 6 for the ball approach."""
+    (px, py), (lx, ly), (hx, hy) = spec["vary"], spec["low"], spec["high"]
+    gx, gy = np.meshgrid(np.linspace(lx, hx, resolution), np.linspace(ly, hy, resolution))
+    (panel_name, panel_values), = (spec.get("panels") or {"_": [None]}).items()
+    figure, axes = plt.subplots(1, len(panel_values), figsize=(4.2 * len(panel_values), 4.0), squeeze=False)
+    for axis, value in zip(axes[0], panel_values):
+        columns = {k: np.full(gx.size, float(v)) for k, v in spec.get("fixed", {}).items()}
+        columns[px], columns[py] = gx.ravel(), gy.ravel()
+        if value is not None:
+            columns[panel_name] = np.full(gx.size, float(value))
+        success = np.asarray(predictor(columns)).astype(float).reshape(gx.shape)
         axis.pcolormesh(gx, gy, success, cmap=ListedColormap(["#e8a0a0", "#a0d8a0"]), vmin=0, vmax=1, shading="auto")
-        axis.add_patch(plt.Circle((0.0, 0.0), 0.11, color="orange", zorder=3))
-        axis.arrow(-offset - 0.25, 0.0, 0.2, 0.0, width=0.04, color="black", zorder=4)
+        for marker in spec.get("markers", []):
+            axis.plot(marker[0], marker[1], marker=marker[2] if len(marker) > 2 else "o", color="black", ms=8)
         axis.set_aspect("equal")
-        axis.set_title(f"start heading: {label}", fontsize=9)
-        axis.set_xlabel("x (m), ball at origin")
-    axes[0].set_ylabel("y (m)")
-    figure.suptitle(f"{title}: predicted Success (green) / Fail (red) by start position", fontsize=10)
+        axis.set_title("" if value is None else f"{panel_name} = {float(value):.2f}", fontsize=9)
+        axis.set_xlabel(px)
+    axes[0][0].set_ylabel(py)
+    figure.suptitle(f"{title}: predicted Success (green) / Fail (red)", fontsize=10)
     figure.tight_layout()
     return figure
 

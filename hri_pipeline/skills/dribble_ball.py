@@ -134,6 +134,9 @@ class PathDribbleController:
         k_lateral: float = 4.0,
         k_heading: float = 2.5,
         replan_m: float = 0.4,
+        pivot_omega_radps: float = 0.8,
+        pivot_alpha_radps2: float = 1.5,
+        pivot_candidates: int = 24,
     ) -> None:
         self.limits = limits
         self.tolerance = tolerance
@@ -142,6 +145,9 @@ class PathDribbleController:
         self.k_lateral = k_lateral
         self.k_heading = k_heading
         self.replan_m = replan_m
+        self.pivot_omega_radps = pivot_omega_radps
+        self.pivot_alpha_radps2 = pivot_alpha_radps2
+        self.pivot_candidates = pivot_candidates
         self.fallback = PolarPoseController(limits, PolarGains(), tolerance)
         self.reset()
 
@@ -151,37 +157,103 @@ class PathDribbleController:
         self._path: np.ndarray | None = None
         self._index = 0
         self._finishing = False
+        self._pivot_to: float | None = None
+        self._chosen = False
+        self._end_turn = 0.0
+        self._end_pivot_done = False
+        self._omega_cmd = 0.0
         self.fallback.reset(v_mps)
 
     def reached(self, state: State, goal: State) -> bool:
         return self.fallback.reached(state, goal)
 
     # -- planning --------------------------------------------------------------------------
-    def plan(self, state: State, goal: State) -> None:
-        path = dubins_path(state, goal, self.turn_radius_m)
+    def _pivot_time(self, angle: float) -> float:
+        w, a = self.pivot_omega_radps, self.pivot_alpha_radps2
+        angle = abs(angle)
+        return angle / w + w / a if angle > w * w / a else 2.0 * math.sqrt(angle / a)
+
+    def choose_start(self, state: State, goal: State) -> None:
+        """Drive off at once, or first stop and pivot in place (slowly: the ball must stay),
+        and/or end with a pivot into the goal heading: the combination whose planned duration
+        is shortest, decided once (coarse candidates, so a short goal is not a Dubins loop)."""
+        v0 = max(state[3], 0.0)
+        a = self.limits.a_max_mps2
+        stop = v0 * v0 / (2.0 * a)
+        stopped = (state[0] + stop * math.cos(state[2]), state[1] + stop * math.sin(state[2]))
+        n = self.pivot_candidates
+        turns = [0.0] + [wrap(_TWO_PI * i / n) for i in range(1, n)]
+        best = (math.inf, 0.0, 0.0)
+        for t0 in turns:
+            start = (state[0], state[1], state[2], 0.0) if t0 == 0.0 else (*stopped, state[2] + t0, 0.0)
+            lead = 0.0 if t0 == 0.0 else v0 / a + self._pivot_time(t0)
+            for t1 in turns:
+                end = (goal[0], goal[1], goal[2] - t1, goal[3] if t1 == 0.0 else 0.0)
+                path = dubins_path(start, end, self.turn_radius_m, step=0.1)
+                t = lead + self._profile(path, end, v0 if t0 == 0.0 else 0.0)[1] + self._pivot_time(t1)
+                if t < best[0] - 1e-6:
+                    best = (t, t0, t1)
+        _, t0, t1 = best
+        self._pivot_to = None if t0 == 0.0 else state[2] + t0
+        self._end_turn = t1
+
+    def _pivot(self, target: float, state: State, dt_s: float) -> tuple[float, float] | None:
+        """Stop, then turn in place to ``target`` with a gentle omega profile; None when done."""
+        error = wrap(target - state[2])
+        if self._v_cmd > 0.0 or abs(state[3]) > 0.05:
+            return self._ramp(0.0, 0.0, dt_s)  # stop first
+        if abs(error) <= 0.03 and abs(self._omega_cmd) <= 0.1:
+            self._omega_cmd = 0.0
+            return None
+        w, a = self.pivot_omega_radps, self.pivot_alpha_radps2
+        want = math.copysign(min(w, math.sqrt(2.0 * a * abs(error))), error)
+        dw = a * dt_s
+        self._omega_cmd = max(self._omega_cmd - dw, min(self._omega_cmd + dw, want))
+        return self._ramp(0.0, self._omega_cmd, dt_s)
+
+    def _profile(self, path: np.ndarray, goal: State, v0: float) -> tuple[np.ndarray, float]:
+        """Speed at each path point and the planned duration."""
         steps = np.hypot(np.diff(path[:, 0]), np.diff(path[:, 1]))
-        s = np.concatenate([[0.0], np.cumsum(steps)])
         lim = self.limits
         cap = np.full(len(path), lim.v_max_mps)
         curved = np.abs(path[:, 3]) > 1e-9
         cap[curved] = np.minimum(cap[curved], np.sqrt(lim.lateral_accel_max_mps2 / np.abs(path[curved, 3])))
         cap[curved] = np.minimum(cap[curved], lim.omega_max_radps / np.abs(path[curved, 3]))
-        # a curvature change is anticipated one point early (the arc's cap holds at its start)
-        cap[:-1] = np.minimum(cap[:-1], cap[1:])
+        cap[:-1] = np.minimum(cap[:-1], cap[1:])  # an arc's cap holds from its first point
         v = cap.copy()
         v[-1] = min(v[-1], goal[3])
         for i in range(len(v) - 2, -1, -1):  # braking (backward pass)
             v[i] = min(v[i], math.sqrt(v[i + 1] ** 2 + 2.0 * self.brake_decel_mps2 * steps[i]))
-        v[0] = min(v[0], max(self._v_cmd, 0.0))
+        v[0] = min(v[0], v0)
         for i in range(1, len(v)):  # acceleration (forward pass)
             v[i] = min(v[i], math.sqrt(v[i - 1] ** 2 + 2.0 * lim.a_max_mps2 * steps[i - 1]))
-        self._path, self._s, self._speed, self._index = path, s, v, 0
+        duration = float(np.sum(2.0 * steps / np.maximum(v[:-1] + v[1:], 0.05)))
+        return v, duration
+
+    def _path_goal(self, goal: State) -> State:
+        if self._end_turn == 0.0:
+            return goal
+        return (goal[0], goal[1], goal[2] - self._end_turn, 0.0)
+
+    def plan(self, state: State, goal: State) -> None:
+        goal = self._path_goal(goal)
+        path = dubins_path(state, goal, self.turn_radius_m)
+        v, _ = self._profile(path, goal, max(self._v_cmd, 0.0))
+        self._path, self._speed, self._index = path, v, 0
 
     # -- tracking --------------------------------------------------------------------------
     def command(self, state: State, goal: State, dt_s: float) -> tuple[float, float]:
         if self._finishing:
             return self._ramp(*self.fallback.command(state, goal, dt_s), dt_s)
         if self._path is None:
+            if not self._chosen:
+                self._chosen = True
+                self.choose_start(state, goal)
+            if self._pivot_to is not None:
+                out = self._pivot(self._pivot_to, state, dt_s)
+                if out is not None:
+                    return out
+                self._pivot_to = None
             self.plan(state, goal)
         path = self._path
         lo, hi = self._index, min(len(path), self._index + 40)
@@ -192,6 +264,13 @@ class PathDribbleController:
             self._v_cmd = max(state[3], 0.0)
             self.plan(state, goal)
             return self.command(state, goal, dt_s)
+        if i >= len(path) - 1 and self._end_turn != 0.0 and not self._end_pivot_done:
+            # the path ends on the planned pivot into the goal heading
+            if math.hypot(goal[0] - state[0], goal[1] - state[1]) <= self.tolerance.position_m:
+                out = self._pivot(goal[2], state, dt_s)
+                if out is not None:
+                    return out
+                self._end_pivot_done = True
         if i >= len(path) - 1:
             # the path is done but the goal tolerance is not met: polar controller finishes
             self._finishing = True
