@@ -136,7 +136,7 @@ class PathDribbleController:
         replan_m: float = 0.4,
         pivot_omega_radps: float = 0.8,
         pivot_alpha_radps2: float = 1.5,
-        pivot_candidates: int = 24,
+        pivot_candidates: int = 12,
     ) -> None:
         self.limits = limits
         self.tolerance = tolerance
@@ -266,7 +266,7 @@ class PathDribbleController:
             return self.command(state, goal, dt_s)
         if i >= len(path) - 1 and self._end_turn != 0.0 and not self._end_pivot_done:
             # the path ends on the planned pivot into the goal heading
-            if math.hypot(goal[0] - state[0], goal[1] - state[1]) <= self.tolerance.position_m:
+            if math.hypot(goal[0] - state[0], goal[1] - state[1]) <= 2.0 * self.tolerance.position_m:
                 out = self._pivot(goal[2], state, dt_s)
                 if out is not None:
                     return out
