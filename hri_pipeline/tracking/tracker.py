@@ -30,9 +30,17 @@ warnings.filterwarnings("ignore", module="mlflow")
 os.environ.setdefault("MLFLOW_ENABLE_ARTIFACTS_PROGRESS_BAR", "false")
 
 
+_URIS_SET_HERE: set[str] = set()
+"""URIs this process passed to ``mlflow.set_tracking_uri``, which MLflow also exports as
+``MLFLOW_TRACKING_URI``: such a value is ours, not the user's, and must not override config."""
+
+
 def resolve_tracking_uri(configured: str) -> str:
-    """``MLFLOW_TRACKING_URI`` wins over the configured URI; never leave it unset."""
-    return os.environ.get(ENV_TRACKING_URI) or configured
+    """The user's ``MLFLOW_TRACKING_URI`` wins over the configured URI; never leave it unset."""
+    from_env = os.environ.get(ENV_TRACKING_URI)
+    if from_env and from_env not in _URIS_SET_HERE:
+        return from_env
+    return configured
 
 
 class Tracker:
@@ -40,6 +48,7 @@ class Tracker:
 
     def __init__(self, tracking_uri: str, experiment: str, artifact_root: str = "mlartifacts") -> None:
         self.tracking_uri = resolve_tracking_uri(tracking_uri)
+        _URIS_SET_HERE.add(self.tracking_uri)
         mlflow.set_tracking_uri(self.tracking_uri)
         self.client = MlflowClient(self.tracking_uri)
         if self.client.get_experiment_by_name(experiment) is None:

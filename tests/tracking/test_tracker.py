@@ -33,3 +33,11 @@ def test_dataset_and_model_are_found_again_by_key(tmp_path):
     assert tracker.find_model("robot-goto_pose-duration", "other") is None
     assert tracker.find_model("no-such-model", "mkey") is None
     assert not (tmp_path / "mlruns").exists()
+
+
+def test_second_tracker_in_one_process_uses_its_own_uri(tmp_path):
+    """MLflow exports the URI it was given as MLFLOW_TRACKING_URI; that must not leak into the
+    next tracker of the same process (tests, multirun)."""
+    first = Tracker(f"sqlite:///{tmp_path / 'a.db'}", "one", str(tmp_path / "art"))
+    second = Tracker(f"sqlite:///{tmp_path / 'b.db'}", "two", str(tmp_path / "art"))
+    assert first.tracking_uri.endswith("a.db") and second.tracking_uri.endswith("b.db")
