@@ -4,12 +4,16 @@ Parameters ``x, y, phi, v`` are the robot-centre start; ``x_g, y_g`` is the BALL
 ``phi_g, v_g`` the heading and speed of arrival. The robot goal is the point behind the ball
 along ``phi_g`` at which the ball sits in the bar pocket with a gap of ``ball_gap_m``. The
 controller is goto_pose's, unaware of the ball: any robot-ball contact before the goal is
-reached fails the episode with cause ``collision``.
+reached fails the episode with cause ``collision``. On arrival the ball must lie in the bar's
+pocket, within ``capture_m`` of the dribbling hold point (what dribble_ball can capture); a
+ball that is not there (pushed away earlier, e.g. by a preceding goto_pose, or never where the
+parameters said) fails the episode with cause ``ball_missed``.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from typing import Mapping
 
 import numpy as np
@@ -18,6 +22,8 @@ from hri_pipeline.sim.soccer import SoccerWorld
 from hri_pipeline.skills.base import FAILURE_COLLISION, Outcome, check_params
 from hri_pipeline.skills.goto_pose import POSE_PARAMETERS, GotoPose, run_pose_episode
 from hri_pipeline.skills.pose_control import State
+
+FAILURE_BALL_MISSED = "ball_missed"
 
 
 def robot_goal_behind_ball(
@@ -38,8 +44,11 @@ class ApproachBall:
     name = "approach_ball"
     parameter_names = POSE_PARAMETERS
 
-    def __init__(self, ball_gap_m: float = 0.02, goto_pose: GotoPose | None = None) -> None:
+    def __init__(
+        self, ball_gap_m: float = 0.02, goto_pose: GotoPose | None = None, capture_m: float = 0.15
+    ) -> None:
         self.ball_gap_m = ball_gap_m
+        self.capture_m = capture_m
         self.goto_pose = goto_pose if goto_pose is not None else GotoPose()
 
     def start_state(self, world: SoccerWorld) -> dict[str, float]:
@@ -66,7 +75,7 @@ class ApproachBall:
         record_trajectory: bool = False,
     ) -> Outcome:
         check_params(self, params)
-        return run_pose_episode(
+        outcome = run_pose_episode(
             world,
             self.goto_pose.controller,
             self.robot_goal(world, params),
@@ -76,3 +85,6 @@ class ApproachBall:
             failure_check=lambda _world, touched: FAILURE_COLLISION if touched else None,
             watch_ball=True,
         )
+        if outcome.success and world.ball_drift_m() > self.capture_m:
+            return replace(outcome, success=False, failure=FAILURE_BALL_MISSED)
+        return outcome

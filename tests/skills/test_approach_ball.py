@@ -62,3 +62,24 @@ def test_history_independent(world):
     assert (after.duration_s, after.failure, after.final_state) == (
         alone.duration_s, alone.failure, alone.final_state,
     )
+
+
+def test_ball_not_at_the_goal_is_missed(world):
+    from hri_pipeline.skills.approach_ball import FAILURE_BALL_MISSED
+
+    skill = ApproachBall()
+    p = params(-3.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    skill.reset_to(world, p)
+    world.set_ball(0.0, 1.0)  # pushed away before the approach (e.g. by a goto_pose)
+    out = skill.execute(world, p, np.random.default_rng(0))
+    assert not out.success and out.failure == FAILURE_BALL_MISSED
+    assert out.duration_s > 2.0  # it drove to the goal pose, then found no ball in the bar
+
+
+def test_arrival_leaves_ball_in_the_pocket(world):
+    skill = ApproachBall()
+    p = params(-2.0, 0.3, 0.0, 0.2, 0.0, 0.0, 0.0, 0.2)
+    skill.reset_to(world, p)
+    out = skill.execute(world, p, np.random.default_rng(3))
+    assert out.success, out
+    assert world.ball_drift_m() <= skill.capture_m
