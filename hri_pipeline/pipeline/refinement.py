@@ -49,6 +49,9 @@ class ChainObjective:
     steps: tuple[int, ...]
     start_overrides: Mapping[int, Mapping[str, float]] = field(default_factory=dict)
     validity: Mapping[str, Validity] = field(default_factory=dict)
+    constrained_steps: tuple[int, ...] = ()
+    """Steps whose failure models must accept the point although their durations are not
+    summed (greedy mode still may not pick a stand pose from which the next step fails)."""
 
     def __post_init__(self) -> None:
         missing = sorted({self.plan.steps[k].skill for k in self.steps} - set(self.predictors))
@@ -62,8 +65,17 @@ class ChainObjective:
                 per_step[k][name] = np.full(len(X), float(value))
         return per_step
 
+    def valid(self, columns: list[dict[str, np.ndarray]], n: int) -> np.ndarray:
+        """True where every checked step's failure model predicts success."""
+        ok = np.ones(n, dtype=bool)
+        for k in sorted(set(self.steps) | set(self.constrained_steps)):
+            skill = self.plan.steps[k].skill
+            if skill in self.validity:
+                ok &= np.asarray(self.validity[skill](columns[k]), dtype=bool)
+        return ok
+
     def per_step(self, X: np.ndarray) -> np.ndarray:
-        """(n, len(steps)) predicted durations; INVALID steps are ``inf``."""
+        """(n, len(steps)) predicted durations; rows of INVALID points are ``inf``."""
         columns = self.step_columns(X)
         out = np.empty((len(X), len(self.steps)))
         for j, k in enumerate(self.steps):
@@ -71,9 +83,9 @@ class ChainObjective:
             predicted = np.asarray(self.predictors[skill](columns[k]), dtype=float)
             if not np.all(np.isfinite(predicted)):
                 raise ValueError(f"duration model of {skill!r} predicted non-finite values")
-            if skill in self.validity:
-                predicted = np.where(self.validity[skill](columns[k]), predicted, np.inf)
             out[:, j] = predicted
+        if self.validity:
+            out[~self.valid(columns, len(X))] = np.inf
         return out
 
     def __call__(self, X: np.ndarray) -> np.ndarray:
@@ -120,9 +132,10 @@ def refine_step(
     """Optimise the free parameters that matter for the window of ``step``; others keep the
     midpoint of their range (they are refined when their own step comes)."""
     steps = window(mode, step, len(plan.steps))
-    objective = ChainObjective(plan, predictors, steps, {step: dict(start_override or {})}, dict(validity or {}))
     bounds = bounds_with_fixed(plan, fixed)
     wanted = relevant_free(plan, steps) - set(fixed)
+    constrained = tuple(k for k, s in enumerate(plan.steps) if k >= step and set(s.free.values()) & wanted)
+    objective = ChainObjective(plan, predictors, steps, {step: dict(start_override or {})}, dict(validity or {}), constrained)
     mid = (bounds.low + bounds.high) / 2.0
     if not wanted:
         return Refinement(step, mode, mid, objective.per_step(mid[None, :])[0], 0.0, None)

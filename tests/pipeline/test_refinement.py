@@ -84,3 +84,12 @@ def test_nan_from_a_model_is_an_error():
     predictors = {**PREDICTORS, "second": lambda c: np.full(len(c["a"]), np.nan)}
     with pytest.raises(ValueError, match="second"):
         ChainObjective(two_step_plan(), predictors, (0, 1))(np.zeros((3, 1)))
+
+
+def test_greedy_choice_respects_the_next_steps_failure_model():
+    """Greedy sums only the current step's duration but may not pick a subgoal from which the
+    next step is predicted to fail."""
+    plan = two_step_plan()
+    validity = {"second": lambda c: c["a"] > 1.0}
+    greedy = refine_step(plan, PREDICTORS, 0, "greedy", GridOptimizer(points_per_dim=601), np.random.default_rng(0), {}, validity=validity)
+    assert greedy.values[0] == pytest.approx(1.0, abs=0.02)  # as straight as allowed
