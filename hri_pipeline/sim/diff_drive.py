@@ -1,13 +1,17 @@
 """Actuator model of a differential-drive base: latency, acceleration limits, noise and slip.
 
-Pure numpy (no pybullet): turns commanded (v, omega) at the control rate into the body
-velocity to apply at every physics substep.
+``DiffDriveActuator`` is pure numpy: it turns commanded (v, omega) at the control rate into
+the body velocity to apply at every physics substep. ``drive_base`` is the one per-substep
+loop that applies it to a pybullet body (shared by the soccer Pioneer and the kitchen B21); it
+only calls methods of the world's client, so this module still does not import pybullet.
 """
 
 from __future__ import annotations
 
 from collections import deque
+import math
 from dataclasses import dataclass
+from typing import Callable, Protocol, Sequence
 
 import numpy as np
 
@@ -73,3 +77,50 @@ class DiffDriveActuator:
 def _clamp(value: float, bound: float) -> float:
     """Clamp to [-bound, bound] (plain floats: this runs every physics substep)."""
     return bound if value > bound else (-bound if value < -bound else value)
+
+
+def yaw_of(quaternion_xyzw: Sequence[float]) -> float:
+    """Yaw (rad) of an xyzw quaternion."""
+    x, y, z, w = quaternion_xyzw
+    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+
+
+class DrivenWorld(Protocol):
+    """What ``drive_base`` needs of a world (``SimWorld`` has all of it)."""
+
+    client: object
+    substeps_per_control: int
+
+    @property
+    def dt_physics_s(self) -> float: ...
+
+    def step_physics(self) -> None: ...
+
+
+def drive_base(
+    world: DrivenWorld,
+    body_id: int,
+    actuator: DiffDriveActuator,
+    v_mps: float,
+    omega_radps: float,
+    rng: np.random.Generator,
+    contact: Callable[[], bool] | None = None,
+) -> bool:
+    """Command (v, omega) for one control period and drive ``body_id`` through it: at every
+    physics substep the actuator's body velocity is set along the body's current heading (a
+    base driven by ``resetBaseVelocity`` must be set every substep, or it skids).
+
+    ``contact`` (optional) is queried after each substep until it first returns True; the
+    return value is whether it did during this period (False without a check)."""
+    actuator.command(v_mps, omega_radps, rng)
+    c, dt = world.client, world.dt_physics_s
+    touched = False
+    for _ in range(world.substeps_per_control):
+        _, orn = c.getBasePositionAndOrientation(body_id)  # type: ignore[attr-defined]
+        phi = yaw_of(orn)
+        v, omega = actuator.substep(dt)
+        c.resetBaseVelocity(body_id, (v * math.cos(phi), v * math.sin(phi), 0.0), (0.0, 0.0, omega))  # type: ignore[attr-defined]
+        world.step_physics()
+        if contact is not None and not touched:
+            touched = contact()
+    return touched

@@ -36,7 +36,7 @@ from hri_pipeline.sim.b21 import (
     joint_index_map,
     load_b21,
 )
-from hri_pipeline.sim.diff_drive import DiffDriveActuator, DriveLimits
+from hri_pipeline.sim.diff_drive import DiffDriveActuator, DriveLimits, drive_base
 from hri_pipeline.sim.noise import BaseNoise
 from hri_pipeline.sim.soccer import RobotState
 from hri_pipeline.sim.world import SimWorld
@@ -324,17 +324,8 @@ class KitchenWorld(SimWorld):
         """Command (v, omega) for one control period, the arm holding its pose. Returns whether
         the robot touched a table during it (only checked when ``watch_ball``: the protocol's
         name for "watch for contacts"; the kitchen has no ball)."""
-        self.actuator.command(v_mps, omega_radps, rng)
-        c, robot, dt = self.client, self.robot_id, self.dt_physics_s
-        touched = False
-        for _ in range(self.substeps_per_control):
-            _, orn = c.getBasePositionAndOrientation(robot)
-            phi = _yaw_of(orn)
-            v, omega = self.actuator.substep(dt)
-            c.resetBaseVelocity(robot, (v * math.cos(phi), v * math.sin(phi), 0.0), (0.0, 0.0, omega))
-            self.step_physics()
-            if watch_ball and not touched:
-                return self.robot_touches_table()
+        contact = self.robot_touches_table if watch_ball else None
+        return drive_base(self, self.robot_id, self.actuator, v_mps, omega_radps, rng, contact)
 
     def robot_touches_table(self) -> bool:
         return any(self.in_contact(self.robot_id, t) for t in self.table_ids.values())

@@ -17,7 +17,7 @@ from typing import Any, Mapping
 import numpy as np
 import pybullet as p
 
-from hri_pipeline.sim.diff_drive import DiffDriveActuator, DriveLimits
+from hri_pipeline.sim.diff_drive import DiffDriveActuator, DriveLimits, drive_base, yaw_of
 from hri_pipeline.sim.noise import BaseNoise
 from hri_pipeline.sim.world import SimWorld
 
@@ -38,11 +38,6 @@ class RobotState:
 def wrap_angle(angle_rad: float) -> float:
     """Wrap to [-pi, pi)."""
     return (angle_rad + math.pi) % (2.0 * math.pi) - math.pi
-
-
-def _yaw_of(quaternion_xyzw: tuple[float, float, float, float]) -> float:
-    x, y, z, w = quaternion_xyzw
-    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
 
 
 def _yaw_quaternion(yaw_rad: float) -> tuple[float, float, float, float]:
@@ -178,7 +173,7 @@ class SoccerWorld(SimWorld):
         """True state of the robot centre."""
         pos, orn = self.client.getBasePositionAndOrientation(self.robot_id)
         lin, _ = self.client.getBaseVelocity(self.robot_id)
-        phi = _yaw_of(orn)
+        phi = yaw_of(orn)
         v = lin[0] * math.cos(phi) + lin[1] * math.sin(phi)
         return RobotState(pos[0], pos[1], phi, v)
 
@@ -204,18 +199,11 @@ class SoccerWorld(SimWorld):
     ) -> bool:
         """Command (v, omega) for one control period; return whether robot and ball touched
         during it (only checked when ``watch_ball``)."""
-        self.actuator.command(v_mps, omega_radps, rng)
-        c, robot, dt = self.client, self.robot_id, self.dt_physics_s
-        touched = False
-        for _ in range(self.substeps_per_control):
-            _, orn = c.getBasePositionAndOrientation(robot)
-            phi = _yaw_of(orn)
-            v, omega = self.actuator.substep(dt)
-            c.resetBaseVelocity(robot, (v * math.cos(phi), v * math.sin(phi), 0.0), (0.0, 0.0, omega))
-            self.step_physics()
-            if watch_ball and not touched:
-                touched = self.in_contact(robot, self.ball_id)
-        return touched
+        contact = self._robot_touches_ball if watch_ball else None
+        return drive_base(self, self.robot_id, self.actuator, v_mps, omega_radps, rng, contact)
+
+    def _robot_touches_ball(self) -> bool:
+        return self.in_contact(self.robot_id, self.ball_id)
 
     # -- ball ------------------------------------------------------------------------------
     def ball_position(self) -> tuple[float, float]:

@@ -88,3 +88,22 @@ def test_goto_pose_without_tables_parks_them(world):
     skill.reset_to(world, params)
     assert min(abs(world.table_position(t)[0]) for t in world.table_names) > 50
     assert skill.execute(world, params, np.random.default_rng(1)).success
+
+
+def test_drive_runs_the_whole_control_period_and_returns_a_bool(world):
+    world.apply_belief(belief(world))
+    rng = np.random.default_rng(0)
+    for watch in (False, True):
+        t0 = world.time_s
+        touched = world.drive(0.3, 0.0, rng, watch_ball=watch)
+        assert touched is False  # far from the tables; never None
+        assert world.time_s - t0 == pytest.approx(world.dt_control_s)  # all substeps ran
+
+
+def test_drive_reports_driving_into_a_table(world):
+    # straight at table_a (its top overhangs the base; the arm column hits its edge)
+    world.apply_belief(belief(world, **{"robot.x": -1.5, "robot.y": -0.5, "robot.phi": 0.5 * math.pi}))
+    rng = np.random.default_rng(0)
+    hits = [world.drive(0.5, 0.0, rng, watch_ball=True) for _ in range(120)]
+    assert any(hits)
+    assert world.robot_touches_table()
