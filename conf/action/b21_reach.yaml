@@ -10,9 +10,9 @@ skill:
   _target_: hri_pipeline.skills.manipulation.Reach
 n_train: 2200           # paper Table I (B21 reach): 2200 episodes
 sampler:                # the first table is placed under the target by reset_to (see the skill)
-  x: {low: -0.4, high: 0.4}          # base in front of the table's -y side, as pddl/kitchen/bindings.yaml
-  y: {low: -1.0, high: -0.6}
-  phi: {low: 0.9708, high: 2.1708}   # pi/2 +- 0.6: roughly facing the table
+  x: {low: -0.8, high: 0.8}          # base along the table's -y side, as `near` in pddl/kitchen/bindings.yaml
+  y: {low: -1.1, high: -0.6}
+  phi: {low: 0.5708, high: 2.5708}   # pi/2 +- 1.0: turned towards the table
   obj_x: {low: -0.3, high: 0.3}      # the cup (or spot) on the table top
   obj_y: {low: -0.25, high: 0.1}
   obj_z: {value: 0.625}              # table top height of the kitchen's tables

@@ -31,11 +31,11 @@ bind:
     ?s: {x: "{s}.x", y: "{s}.y"}
 
 constrain:
-  near:                         # base pose in front of the table, stopped, roughly facing it
-    ?l:
-      x: ["{t}.x - 0.4", "{t}.x + 0.4"]
-      y: ["{t}.y - 1.0", "{t}.y - 0.6"]
-      phi: [0.5 * pi - 0.6, 0.5 * pi + 0.6]
+  near:                         # base pose along the table's -y side, stopped, turned towards it;
+    ?l:                         # which of these poses reach the cup is the reachability model's call
+      x: ["{t}.x - 0.8", "{t}.x + 0.8"]
+      y: ["{t}.y - 1.1", "{t}.y - 0.6"]
+      phi: [0.5 * pi - 1.0, 0.5 * pi + 1.0]
       v: [0, 0]
   spoton:                       # a spot is on the table top
     ?s:

@@ -72,10 +72,11 @@ def test_kitchen_free_base_poses(kitchen_plan, kitchen_bindings):
     base = [f"base_{t}.{a}" for t in "ab" for a in ("x", "y", "phi")]
     assert sorted(names) == sorted(base)  # cups and delivery spots are bound by the belief
     put = [s for s in plan.steps if s.skill == "put_down"][0]
-    assert (put.bound["obj_x"], put.bound["obj_y"]) == (KITCHEN_BELIEF["spot_b1.x"], KITCHEN_BELIEF["spot_b1.y"])
+    spot = put.args[1]
+    assert (put.bound["obj_x"], put.bound["obj_y"]) == (KITCHEN_BELIEF[f"{spot}.x"], KITCHEN_BELIEF[f"{spot}.y"])
     free = {f.name: f for f in plan.free_parameters}
-    assert (free["base_a.x"].low, free["base_a.x"].high) == pytest.approx((1.6, 2.4))  # table_a.x -+ 0.4
-    assert (free["base_b.y"].low, free["base_b.y"].high) == pytest.approx((2.0, 2.4))  # table_b.y - 1 .. -0.6
+    assert (free["base_a.x"].low, free["base_a.x"].high) == pytest.approx((1.2, 2.8))  # table_a.x -+ 0.8
+    assert (free["base_b.y"].low, free["base_b.y"].high) == pytest.approx((1.9, 2.4))  # table_b.y - 1.1 .. -0.6
     assert [s.skill for s in plan.steps] == [
         {"gotopose": "goto_pose", "pickup": "pick_up", "putdown": "put_down"}[a] for a in kitchen_plan.actions
     ]
