@@ -4,6 +4,7 @@ name: action_models
 kind: action_models
 stages: [collect, train, report]
 actions: null           # null: every action of the robot that has a duration model
+failure_models: true    # also learn (or reuse) the failure models of actions that have one
 paper:                  # the paper's Table I, printed beside our figures
   pioneer:
     goto_pose: {n: 750, mean_s: 6.2, mae_s: 0.22, relative_mae_pct: 3.5}

@@ -54,10 +54,15 @@ belief_sampler:                # same topology, randomly displaced (m, rad)
   spot_b2.x: {plus: table_b.x, low: 0.08, high: 0.3}
   spot_b2.y: {plus: table_b.y, low: -0.25, high: 0.1}
 baseline_mode: greedy
-refined_mode: refined
-failure_models:                # reachability of the arm guards where the base may stand
-  pick_up: reach
-  put_down: reach
+refined_mode: chain           # subgoal refinement over the whole remaining chain (issue: "over the chain")
+failure_models:                # each arm skill's own failure model (unreachable, missed grasp, ...)
+  pick_up: pick_up             # guards where the base may stand
+  put_down: put_down
+min_success_probability: 0.9   # stand only where the failure model is sure ...
+failure_margins:               # ... also with the base off by goto_pose's goal tolerance
+  x: 0.1
+  y: 0.1
+  phi: 0.15
 figures:
   n_trajectories: 3
 paper: "Kitchen (Sc. 2): n=100, t_g 91.7 s, t_s 85.4 s, 6.6 %, p=0.00"

@@ -12,6 +12,7 @@ def test_action_models_run_then_reuse(tmp_path, tracking_overrides, capsys):
         "robot=pioneer",
         "scenario=action_models",
         "scenario.actions=[goto_pose]",
+        "scenario.failure_models=false",
         "robot.actions.goto_pose.n_train=16",
         "collection.chunk_size=8",
         "workers=2",

@@ -4,6 +4,7 @@ defaults:
   - _self_
 
 name: pick_up
+failure_model: true     # also learn when it fails (unreachable, grasp missed, ...)
 skill:
   _target_: hri_pipeline.skills.manipulation.PickUp
 n_train: 750

@@ -3,7 +3,7 @@ robot's own executions, tracked and reused like the duration models."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, Mapping
 
 import numpy as np
@@ -19,13 +19,35 @@ from hri_pipeline.pipeline.context import ActionSpec, RunContext
 
 @dataclass(frozen=True)
 class SuccessPredictor:
-    """Parameter columns -> True where the action is predicted to succeed (vectorised)."""
+    """Parameter columns -> True where the action is predicted to succeed (vectorised).
+
+    With ``min_probability`` above 0.5 a point counts as a success only where the classifier
+    is that sure (for a tree: the share of successes in its leaf). With ``margins`` (parameter
+    -> +-delta) it must also be predicted to succeed with each of those parameters moved by
+    its delta: a step starts wherever the previous one ended within its goal tolerance, so an
+    optimised subgoal must not sit on the border of the predicted-success region."""
 
     model: Any
     features: Any
+    min_probability: float = 0.5
+    margins: Mapping[str, float] = field(default_factory=dict)
 
     def __call__(self, columns: Mapping[str, np.ndarray]) -> np.ndarray:
-        return np.asarray(self.model.predict(self.features.transform(columns))).astype(bool)
+        ok = self._at(columns)
+        for name, delta in self.margins.items():
+            for sign in (-1.0, 1.0):
+                moved = {**columns, name: np.asarray(columns[name], dtype=float) + sign * float(delta)}
+                ok &= self._at(moved)
+        return ok
+
+    def _at(self, columns: Mapping[str, np.ndarray]) -> np.ndarray:
+        X = self.features.transform(columns)
+        if self.min_probability <= 0.5 or not hasattr(self.model, "predict_proba"):
+            return np.asarray(self.model.predict(X)).astype(bool)
+        classes = list(self.model.classes_)
+        if True not in classes:
+            return np.zeros(len(X), dtype=bool)
+        return self.model.predict_proba(X)[:, classes.index(True)] >= self.min_probability
 
 
 @dataclass(frozen=True)
@@ -37,9 +59,8 @@ class TrainedClassifier:
     metrics: Mapping[str, float]
     reused: bool
 
-    @property
-    def predictor(self) -> SuccessPredictor:
-        return SuccessPredictor(self.model, self.features)
+    def predictor(self, min_probability: float = 0.5, margins: Mapping[str, float] | None = None) -> SuccessPredictor:
+        return SuccessPredictor(self.model, self.features, min_probability, dict(margins or {}))
 
 
 def confusion_table(observed_success: np.ndarray, predicted_success: np.ndarray) -> pd.DataFrame:

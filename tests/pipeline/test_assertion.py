@@ -61,3 +61,18 @@ def test_skill_without_failure_model_passes_through_unchanged():
 def test_subgoal_spec_is_checked():
     with pytest.raises(KeyError, match="phi"):
         SubgoalSpec("goto_pose", ("x_g", "phi_g"), ("x", "phi"), {"x": (0, 1)})
+
+
+def test_success_predictor_margins_keep_subgoals_off_the_border():
+    from sklearn.tree import DecisionTreeClassifier
+
+    from hri_pipeline.features import RawFeatures
+    from hri_pipeline.pipeline.failure_models import SuccessPredictor
+
+    x = np.linspace(-2, 2, 401)[:, None]
+    model = DecisionTreeClassifier().fit(x, x[:, 0] < 0.0)  # success left of 0
+    plain = SuccessPredictor(model, RawFeatures(["x"]))
+    robust = SuccessPredictor(model, RawFeatures(["x"]), margins={"x": 0.2})
+    points = {"x": np.array([-1.0, -0.1, 0.1])}
+    assert plain(points).tolist() == [True, True, False]
+    assert robust(points).tolist() == [True, False, False]

@@ -8,6 +8,7 @@ import pandas as pd
 
 from hri_pipeline.pipeline.action_models import TrainedModel, ensure_duration_model, obtain_dataset
 from hri_pipeline.pipeline.context import RunContext
+from hri_pipeline.pipeline.failure_models import ensure_failure_model
 
 
 def _selected_actions(ctx: RunContext) -> list[str]:
@@ -67,3 +68,23 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
             ctx.tracker.log_table(table, "tables/table_I.csv")
             print(f"\nTable I ({ctx.robot}, simulated):")
             print(table.to_string(index=False))
+        if ctx.scenario_settings.get("failure_models", True):
+            _failure_models(ctx)
+
+
+def _failure_models(ctx: RunContext) -> None:
+    """Failure models of the robot's actions that have one (Table II style accuracy)."""
+    rows = []
+    for name, spec in ctx.actions.items():
+        if spec.failure_model:
+            trained = ensure_failure_model(ctx, spec)
+            m = trained.metrics
+            rows.append({"robot": ctx.robot, "action": name, "n_train": int(m["collect/n_train"]), "n_test": int(m["collect/n_test"]),
+                         "observed_fail_pct": round(100 * m["failure/observed_fail_rate"], 1),
+                         "accuracy_pct": round(100 * m["failure/accuracy"], 1),
+                         "precision_fail": round(m["failure/precision_fail"], 3), "recall_fail": round(m["failure/recall_fail"], 3),
+                         "model_version": trained.version, "reused": trained.reused})
+    if rows:
+        table = pd.DataFrame(rows)
+        ctx.tracker.log_table(table, "tables/failure_models.csv")
+        print(f"\nFailure models ({ctx.robot}, simulated):\n{table.to_string(index=False)}")

@@ -48,7 +48,7 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
     subgoal_params = get_class(ctx.action(spec.skill).collection.skill["_target_"]).parameter_names
     distributions = parse_sampler(action.collection.sampler, tuple(skill_class.parameter_names))
     episodes = [sample_parameters(distributions, episode_rng(ctx.seed, "eval", i)) for i in range(int(s["n_episodes"]))]
-    validity = {action.name: failure.predictor}
+    validity = {action.name: failure.predictor(float(s.get("min_success_probability", 0.5)), s.get("failure_margins"))}
     jobs, asserted = [], []
     for i, params in enumerate(episodes):
         plain = bound_plan(action.name, params, skill_class.parameter_names)

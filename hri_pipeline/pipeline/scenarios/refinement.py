@@ -58,10 +58,15 @@ def predictors_for(ctx: RunContext, skills: Sequence[str]) -> dict[str, Any]:
     return out
 
 
-def failure_validity(ctx: RunContext, mapping: Mapping[str, str]) -> dict[str, Any]:
-    """Skill -> success predictor of the action whose failure model guards it (``pick_up``:
-    ``reach``'s reachability); refinement treats predicted failures as INVALID."""
-    return {skill: ensure_failure_model(ctx, ctx.action(action)).predictor for skill, action in mapping.items()}
+def failure_validity(
+    ctx: RunContext, mapping: Mapping[str, str], min_probability: float = 0.5, margins: Mapping[str, float] | None = None
+) -> dict[str, Any]:
+    """Skill -> success predictor of the action whose failure model guards it (robust to the
+    start-state ``margins``); refinement treats predicted failures as INVALID."""
+    return {
+        skill: ensure_failure_model(ctx, ctx.action(action)).predictor(min_probability, margins)
+        for skill, action in mapping.items()
+    }
 
 
 def _skills_in(tasks: Sequence[InstantiatedPlan]) -> list[str]:
@@ -99,7 +104,8 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
         skills={name: ctx.action(name).collection.skill for name in skills},
         optimizer=ctx.optimizer,
         predictors=predictors,
-        validity=failure_validity(ctx, s.get("failure_models") or {}),
+        validity=failure_validity(ctx, s.get("failure_models") or {}, float(s.get("min_success_probability", 0.5)),
+                                  s.get("failure_margins") or {}),
         seed=ctx.seed,
     )
     base_mode, refined_mode = str(s.get("baseline_mode", "greedy")), str(s.get("refined_mode", "refined"))
