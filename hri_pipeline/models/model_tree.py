@@ -138,10 +138,25 @@ class M5ModelTree(RegressorMixin, BaseEstimator):
         return self
 
     def predict(self, X) -> np.ndarray:
-        """Predicted targets, shape (n,)."""
+        """Predicted targets, shape (n,).
+
+        A plain, finite float64 array of the fitted width (the optimiser's hot path) skips
+        scikit-learn's input validation, which costs more than the prediction itself."""
         check_is_fitted(self)
-        X = validate_data(self, X, dtype=np.float64, reset=False)
+        if not self._is_clean_array(X):
+            X = validate_data(self, X, dtype=np.float64, reset=False)
         return self.tree_.predict(X)
+
+    def _is_clean_array(self, X) -> bool:
+        return (
+            type(X) is np.ndarray
+            and X.dtype == np.float64
+            and X.ndim == 2
+            and X.shape[0] > 0
+            and X.shape[1] == self.n_features_in_
+            and not hasattr(self, "feature_names_in_")
+            and bool(np.isfinite(X).all())
+        )
 
     def apply(self, X) -> np.ndarray:
         """Index (into ``tree_`` arrays) of the leaf each row reaches."""

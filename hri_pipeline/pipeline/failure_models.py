@@ -33,12 +33,13 @@ class SuccessPredictor:
     margins: Mapping[str, float] = field(default_factory=dict)
 
     def __call__(self, columns: Mapping[str, np.ndarray]) -> np.ndarray:
-        ok = self._at(columns)
-        for name, delta in self.margins.items():
-            for sign in (-1.0, 1.0):
-                moved = {**columns, name: np.asarray(columns[name], dtype=float) + sign * float(delta)}
-                ok &= self._at(moved)
-        return ok
+        n = len(next(iter(columns.values())))
+        shifts = [(name, sign * float(delta)) for name, delta in self.margins.items() for sign in (-1.0, 1.0)]
+        variants = 1 + len(shifts)
+        stacked = {k: np.tile(np.broadcast_to(np.asarray(v, dtype=float), (n,)), variants) for k, v in columns.items()}
+        for i, (name, shift) in enumerate(shifts, start=1):
+            stacked[name][i * n : (i + 1) * n] += shift
+        return self._at(stacked).reshape(variants, n).all(axis=0)  # one classifier call for all
 
     def _at(self, columns: Mapping[str, np.ndarray]) -> np.ndarray:
         X = self.features.transform(columns)
