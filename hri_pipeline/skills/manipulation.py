@@ -206,6 +206,23 @@ class _ManipulationSkill:
     def _place_cup(self, world: KitchenWorld, cup: str, params: Mapping[str, float]) -> None:
         world.place_cup(cup, params["obj_x"], params["obj_y"], params["obj_z"])
 
+    def execute(
+        self,
+        world: KitchenWorld,
+        params: Mapping[str, float],
+        rng: np.random.Generator,
+        record_trajectory: bool = False,
+    ) -> Outcome:
+        """Run the skill's motion (``_run``) from the current state; its failure cause or None."""
+        check_params(self, params)
+        world.begin_episode(rng)
+        start_s = world.time_s
+        failure = self._run(world, params, rng)
+        return self._outcome(world, start_s, failure)
+
+    def _run(self, world: KitchenWorld, params: Mapping[str, float], rng: np.random.Generator) -> str | None:
+        raise NotImplementedError
+
     def _outcome(self, world: KitchenWorld, start_s: float, failure: str | None) -> Outcome:
         return Outcome(
             duration_s=world.time_s - start_s,
@@ -220,38 +237,15 @@ class Reach(_ManipulationSkill):
 
     name = "reach"
 
-    def execute(
-        self,
-        world: KitchenWorld,
-        params: Mapping[str, float],
-        rng: np.random.Generator,
-        record_trajectory: bool = False,
-    ) -> Outcome:
-        check_params(self, params)
-        world.begin_episode(rng)
-        start_s = world.time_s
+    def _run(self, world: KitchenWorld, params: Mapping[str, float], rng: np.random.Generator) -> str | None:
         g = approach_geometry(world, params, rng)
-        failure = self.arm.move_tool(world, g.offset(up_m=self.approach_m), g.yaw_rad, rng)
-        return self._outcome(world, start_s, failure)
+        return self.arm.move_tool(world, g.offset(up_m=self.approach_m), g.yaw_rad, rng)
 
 
 class PickUp(_ManipulationSkill):
     """Reach, approach, grasp, lift and carry the cup standing at (obj_x, obj_y, obj_z)."""
 
     name = "pick_up"
-
-    def execute(
-        self,
-        world: KitchenWorld,
-        params: Mapping[str, float],
-        rng: np.random.Generator,
-        record_trajectory: bool = False,
-    ) -> Outcome:
-        check_params(self, params)
-        world.begin_episode(rng)
-        start_s = world.time_s
-        failure = self._run(world, params, rng)
-        return self._outcome(world, start_s, failure)
 
     def _run(self, world: KitchenWorld, params: Mapping[str, float], rng: np.random.Generator) -> str | None:
         if world.held_cup is not None:
@@ -279,19 +273,6 @@ class PutDown(_ManipulationSkill):
 
     def _place_cup(self, world: KitchenWorld, cup: str, params: Mapping[str, float]) -> None:
         world.attach_cup(cup)  # the start state of put_down: the cup in the hand, arm stowed
-
-    def execute(
-        self,
-        world: KitchenWorld,
-        params: Mapping[str, float],
-        rng: np.random.Generator,
-        record_trajectory: bool = False,
-    ) -> Outcome:
-        check_params(self, params)
-        world.begin_episode(rng)
-        start_s = world.time_s
-        failure = self._run(world, params, rng)
-        return self._outcome(world, start_s, failure)
 
     def _run(self, world: KitchenWorld, params: Mapping[str, float], rng: np.random.Generator) -> str | None:
         cup = world.held_cup
