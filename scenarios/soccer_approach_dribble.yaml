@@ -37,7 +37,7 @@ refined_mode: refined
 models:                        # approach_ball is goto_pose towards the pose behind the ball
   approach_ball:
     action: goto_pose
-    features: {goal_offset_m: 0.406}   # = robot.actions.approach_ball.features.goal_offset_m
+    features: {goal_offset_m: 0.386}   # = robot.actions.approach_ball.features.goal_offset_m
 failure_models:                # skill -> action whose failure model marks INVALID subgoals
   approach_ball: approach_ball
 oracle:                        # brute-force execution of a grid over the free parameters

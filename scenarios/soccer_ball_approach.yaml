@@ -18,7 +18,7 @@ subgoal:
 models:                        # duration predictors for refining the subgoal
   approach_ball:
     action: goto_pose
-    features: {goal_offset_m: 0.406}   # = robot.actions.approach_ball.features.goal_offset_m
+    features: {goal_offset_m: 0.386}   # = robot.actions.approach_ball.features.goal_offset_m
 figures:
   n_approaches: 4
 paper: "Table II: 89 % correct; Sec. V: success 47 % -> 97 % (52 % predicted to fail)"

@@ -10,11 +10,12 @@ failure_model: true     # a classifier of success is learned for it ...
 duration_model: false   # ... its duration is predicted by goto_pose's model (see the scenarios)
 skill:
   _target_: hri_pipeline.skills.approach_ball.ApproachBall
-  ball_gap_m: 0.03
+  ball_gap_m: 0.01      # ball-bar gap at the goal pose (1 cm: a late swing-in touches the ball)
 n_train: 1000           # paper Table II: 1000 training episodes ...
 n_test: 1000            # ... and another 1000 to test
 features:
-  goal_offset_m: 0.406  # pocket distance (0.376 m) + ball_gap_m: the robot's target behind the ball
+  goal_offset_m: 0.386  # pocket distance (0.376 m) + ball_gap_m: the robot's target behind the ball
+  target_distance: true # + distance of the start from the ball
 plot:
   regions:              # paper Fig. 6: predicted Fail/Success by start position, ball at the origin
     vary: [x, y]        # approached heading +x; one panel per start heading

@@ -5,6 +5,11 @@ arrive (paper Fig. 6: the Fail/Success regions are drawn around the goal pose).
 heading relative to the goal heading. With ``goal_offset_m`` the goal is moved back along its
 heading (a ball position -> the robot's target pose behind the ball). ``mirror=True`` uses the
 robot's left/right symmetry (y_rel and phi_rel flip sign together).
+
+``target_distance=True`` adds ``dist_target``: the distance of the start from the given goal
+point itself (before the offset; for ``approach_ball`` the ball). A start within reach of the
+ball touches it whatever the approach, which the goal-frame coordinates only express as a
+small disc around (``goal_offset_m``, 0) that a tree cuts poorly; the distance is one split.
 """
 
 from __future__ import annotations
@@ -17,7 +22,8 @@ from hri_pipeline.features.base import Columns, gather, wrap_angle
 
 
 class GoalFrameFeatures:
-    """x_rel, y_rel, phi_rel, v, v_g of the start pose in the goal frame."""
+    """x_rel, y_rel, phi_rel, v, v_g of the start pose in the goal frame (and optionally
+    ``dist_target``)."""
 
     def __init__(
         self,
@@ -25,6 +31,7 @@ class GoalFrameFeatures:
         goal: Sequence[str] = ("x_g", "y_g", "phi_g", "v_g"),
         goal_offset_m: float = 0.0,
         mirror: bool = True,
+        target_distance: bool = False,
     ) -> None:
         if len(start) != 4 or len(goal) != 4:
             raise ValueError("start and goal must each name (x, y, phi, v) parameters")
@@ -32,7 +39,8 @@ class GoalFrameFeatures:
         self.goal_offset_m = float(goal_offset_m)
         self.mirror = mirror
         self.required_parameters = self.start + self.goal
-        self.names = ("x_rel", "y_rel", "phi_rel", "v", "v_g")
+        self.target_distance = target_distance
+        self.names = ("x_rel", "y_rel", "phi_rel", "v", "v_g") + (("dist_target",) if target_distance else ())
 
     def transform(self, columns: Columns) -> np.ndarray:
         x, y, phi, v, x_g, y_g, phi_g, v_g = gather(columns, self.required_parameters, "goal_frame")
@@ -44,4 +52,7 @@ class GoalFrameFeatures:
         if self.mirror:
             sign = np.where(y_rel < 0.0, -1.0, 1.0)
             y_rel, phi_rel = y_rel * sign, phi_rel * sign
-        return np.column_stack([x_rel, y_rel, phi_rel, v, v_g])
+        columns_out = [x_rel, y_rel, phi_rel, v, v_g]
+        if self.target_distance:
+            columns_out.append(np.hypot(x - x_g, y - y_g))
+        return np.column_stack(columns_out)

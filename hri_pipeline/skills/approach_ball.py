@@ -45,7 +45,7 @@ class ApproachBall:
     parameter_names = POSE_PARAMETERS
 
     def __init__(
-        self, ball_gap_m: float = 0.02, goto_pose: GotoPose | None = None, capture_m: float = 0.15
+        self, ball_gap_m: float = 0.01, goto_pose: GotoPose | None = None, capture_m: float = 0.15
     ) -> None:
         self.ball_gap_m = ball_gap_m
         self.capture_m = capture_m

@@ -140,6 +140,9 @@ class GotoPose:
         position_tolerance_m: float = 0.10,
         heading_tolerance_rad: float = 0.15,
         speed_tolerance_mps: float = 0.10,
+        pre_goal_m: float = 1.2,
+        front_pre_goal_m: float = 0.8,
+        front_half_angle_rad: float = 1.05,
         timeout_s: float = 30.0,
     ) -> None:
         self.timeout_s = timeout_s
@@ -147,6 +150,9 @@ class GotoPose:
             MotionLimits(v_max_mps, a_max_mps2, omega_max_radps),
             PolarGains(k_rho, k_alpha, k_beta, beta_range_m=beta_range_m),
             PoseTolerance(position_tolerance_m, heading_tolerance_rad, speed_tolerance_mps),
+            pre_goal_m=pre_goal_m,
+            front_pre_goal_m=front_pre_goal_m,
+            front_half_angle_rad=front_half_angle_rad,
         )
 
     def start_state(self, world: MobileBaseWorld) -> dict[str, float]:

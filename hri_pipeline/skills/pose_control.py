@@ -18,6 +18,18 @@ the goal position and then turns in place; close to a moving goal with a heading
 degrees, it backs off to a via point ``retreat_m`` behind the goal and retries. Far from the goal and outside its approach cone
 the law steers for a pre-goal ``pre_goal_m`` behind the goal (same law, goal heading, passing
 speed); inside the cone a line-following law brings the robot in along the goal heading.
+
+How far behind the goal the pre-goal lies is decided once per episode, on the first command,
+from where the robot starts. From behind or beside the goal (its bearing seen from the goal
+more than ``front_half_angle_rad`` off the goal heading) it is ``pre_goal_m``: room to turn
+onto the approach line at speed and arrive lined up. From in front of the goal (within that
+cone) the robot must pass the goal and U-turn; ``front_pre_goal_m`` (a shorter detour) puts the
+U-turn close behind the goal, and the line-following law corrects its landing only in the last
+half metre. One decision from the start pose, rather than a switch on the noisy current state,
+keeps the kind of approach a function of the start pose in the goal frame (so are durations
+and, approaching a ball at the goal, whether the late correction swings the bar into the ball:
+``approach_ball`` fails from in front and succeeds from behind and beside, predictably).
+The defaults (``front_half_angle_rad = 0``) keep one pre-goal distance for every start.
 """
 
 from __future__ import annotations
@@ -74,6 +86,8 @@ class PolarPoseController:
         close_m: float = 0.5,
         close_heading_rad: float = math.pi / 2,
         pre_goal_m: float = 0.8,
+        front_pre_goal_m: float = 0.8,
+        front_half_angle_rad: float = 0.0,
         cone_slope: float = 0.6,
         cone_heading_rad: float = 0.8,
         k_lateral: float = 3.0,
@@ -90,6 +104,8 @@ class PolarPoseController:
         self.close_m = close_m
         self.close_heading_rad = close_heading_rad
         self.pre_goal_m = pre_goal_m
+        self.front_pre_goal_m = front_pre_goal_m
+        self.front_half_angle_rad = front_half_angle_rad
         self.cone_slope = cone_slope
         self.cone_heading_rad = cone_heading_rad
         self.k_lateral = k_lateral
@@ -103,6 +119,7 @@ class PolarPoseController:
         self._via: State | None = None
         self._pursuit = False
         self._aligning = False
+        self._pre_goal_d: float | None = None  # decided on the episode's first command
 
     # -- predicates ------------------------------------------------------------------------
     def reached(self, state: State, goal: State) -> bool:
@@ -122,6 +139,8 @@ class PolarPoseController:
         x, y, phi, _ = state
         rho = math.hypot(goal[0] - x, goal[1] - y)
         heading_error = wrap(goal[2] - phi)
+        if self._pre_goal_d is None:
+            self._pre_goal_d = self.front_pre_goal_m if self._starts_in_front(state, goal) else self.pre_goal_m
         can_stop = self._can_stop_at(goal)
         tol = self.tolerance.position_m
         if can_stop and (rho <= tol or (self._aligning and rho <= 2.0 * tol)):
@@ -190,9 +209,18 @@ class PolarPoseController:
             and abs(wrap(goal[2] - state[2])) <= self.cone_heading_rad
         )
 
+    def _starts_in_front(self, state: State, goal: State) -> bool:
+        """Whether the start's bearing seen from the goal is within ``front_half_angle_rad`` of
+        the goal heading (the robot must pass the goal and turn around)."""
+        c, s = math.cos(goal[2]), math.sin(goal[2])
+        dx, dy = state[0] - goal[0], state[1] - goal[1]
+        along, lateral = dx * c + dy * s, -dx * s + dy * c
+        return along > 0.0 and abs(math.atan2(lateral, along)) < self.front_half_angle_rad
+
     def _pre_goal(self, goal: State) -> State:
-        """The point ``pre_goal_m`` behind the goal, passed at the speed that still brakes to v_g."""
-        d = self.pre_goal_m
+        """The point ``pre_goal_m`` (or ``front_pre_goal_m``, see the module docstring) behind
+        the goal, passed at the speed that still brakes to v_g."""
+        d = self._pre_goal_d if self._pre_goal_d is not None else self.pre_goal_m
         a_brake = self.brake_decel_fraction * self.limits.a_max_mps2
         v_pass = min(self.limits.v_max_mps, math.sqrt(goal[3] ** 2 + 2.0 * a_brake * d))
         return (goal[0] - d * math.cos(goal[2]), goal[1] - d * math.sin(goal[2]), goal[2], v_pass)

@@ -108,3 +108,13 @@ def test_target_in_base_frame():
     assert (distance, bearing, forward, lateral) == pytest.approx((1.0, 0.0, 1.0, 0.0), abs=1e-12)
     c = columns(x=0.0, y=0.0, phi=0.0, obj_x=0.0, obj_y=-0.5, obj_z=0.6)
     assert TargetInBaseFrame().transform(c)[0, 3] == pytest.approx(-0.5)  # to the right
+
+
+def test_goal_frame_target_distance_is_from_the_unshifted_goal():
+    from hri_pipeline.features import GoalFrameFeatures
+
+    f = GoalFrameFeatures(goal_offset_m=0.4, target_distance=True, mirror=True)
+    assert f.names[-1] == "dist_target"
+    c = columns(x=3.0, y=-4.0, phi=0.0, v=0.0, x_g=0.0, y_g=0.0, phi_g=1.0, v_g=0.0)
+    assert f.transform(c)[0, -1] == pytest.approx(5.0)  # the ball, not the robot goal behind it
+    assert GoalFrameFeatures().names == ("x_rel", "y_rel", "phi_rel", "v", "v_g")

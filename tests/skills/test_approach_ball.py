@@ -83,3 +83,24 @@ def test_arrival_leaves_ball_in_the_pocket(world):
     out = skill.execute(world, p, np.random.default_rng(3))
     assert out.success, out
     assert world.ball_drift_m() <= skill.capture_m
+
+
+@pytest.mark.parametrize(
+    "start, expect_success",
+    [
+        ((-2.5, 1.5, 1.5), True),  # behind the ball, off to the side: lined-up approach
+        ((-1.5, -2.0, 0.0), True),
+        ((2.0, 1.5, -2.0), False),  # in front of it: the direct swing-in bumps into the ball
+        ((2.5, -1.0, 2.5), False),
+    ],
+)
+def test_outcome_is_set_by_the_start_pose_not_the_noise(world, start, expect_success):
+    skill = ApproachBall()
+    p = params(*start, 0.0, 0.0, 0.0, 0.0, 0.0)
+    outcomes = []
+    for seed in range(3):
+        skill.reset_to(world, p)
+        outcomes.append(skill.execute(world, p, np.random.default_rng(seed)))
+    assert [o.success for o in outcomes] == [expect_success] * 3, outcomes
+    if not expect_success:
+        assert {o.failure for o in outcomes} == {FAILURE_COLLISION}
