@@ -178,7 +178,7 @@ def _log_model_figures(ctx: RunContext, spec: ActionSpec, model: Any, features: 
     figure = plots.predicted_vs_observed(observed, predicted, f"{spec.name}: test MAE {score.mae_s:.3f} s")
     ctx.tracker.log_figure(figure, f"figures/{spec.name}_predicted_vs_observed.png")
     plots.close(figure)
-    if spec.plot:
+    if "vary" in spec.plot:  # a duration plot; `plot.regions` is the failure model's figure
         p = spec.plot
         figure = plots.prediction_over_parameter(
             DurationPredictor(model, features), p["vary"], float(p["low"]), float(p["high"]),
