@@ -59,3 +59,17 @@ def test_collection_stops_once_the_test_error_is_stable(tmp_path, tracking_overr
     out = capsys.readouterr().out
     row = [line for line in out.splitlines() if line.strip().startswith("powercube")][0]
     assert row.split()[2] == "16"  # two rounds of 8 episodes, not the 40 allowed
+
+
+def test_b21_reach_model_trains_end_to_end(tmp_path, tracking_overrides, capsys):
+    overrides = tracking_overrides + [
+        "robot=b21",
+        "scenario=action_models",
+        "scenario.actions=[reach]",
+        "scenario.failure_models=false",
+        "robot.actions.reach.n_train=12",
+        "collection.chunk_size=6",
+    ]
+    assert main(compose_config(overrides)) == 0
+    row = [line for line in capsys.readouterr().out.splitlines() if line.strip().startswith("b21")][0]
+    assert row.split()[1:3] == ["reach", "12"]
