@@ -168,7 +168,6 @@ def ensure_duration_model(ctx: RunContext, spec: ActionSpec) -> TrainedModel:
 
 
 def _log_model_figures(ctx: RunContext, spec: ActionSpec, model: Any, features: Any, test: pd.DataFrame, curve: list[DurationScore], score: DurationScore) -> None:
-    names = list(features.names)
     figure = plots.learning_curve_plot([c.n_train for c in curve], [c.mae_s for c in curve], score.mean_duration_s, f"{ctx.robot} {spec.name}: learning curve")
     ctx.tracker.log_figure(figure, f"figures/{spec.name}_learning_curve.png")
     plots.close(figure)

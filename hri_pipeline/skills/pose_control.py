@@ -228,7 +228,7 @@ class PolarPoseController:
     def _polar(self, state: State, goal: State, dt_s: float, use_beta: bool) -> tuple[float, float]:
         """The polar law towards ``goal``; without beta it is pure position pursuit."""
         x, y, phi, _ = state
-        g, lim = self.gains, self.limits
+        g = self.gains
         rho = math.hypot(goal[0] - x, goal[1] - y)
         lead = self.lead_m if use_beta else 0.0
         # steer at a point a little beyond the goal, so the heading has converged when the

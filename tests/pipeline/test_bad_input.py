@@ -1,6 +1,5 @@
 """Bad input gives a clear error naming the file or field, a non-zero exit code, no traceback."""
 
-import pytest
 
 from hri_pipeline.pipeline.runner import main
 from tests.conftest import compose_config

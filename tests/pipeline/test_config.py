@@ -8,7 +8,7 @@ from hydra.utils import instantiate
 
 from hri_pipeline.pipeline.config_checks import check_config
 from hri_pipeline.pipeline.errors import ConfigError
-from tests.conftest import CONF, REPO, compose_config
+from tests.conftest import CONF, compose_config
 
 GROUPS = ["robot", "scenario", "learner", "classifier", "optimizer", "planner", "tracking"]
 
