@@ -15,7 +15,7 @@ from hri_pipeline.pipeline.evaluation import EpisodeJob, ExecutionSetup, run_epi
 
 def approaches_figure(setup: ExecutionSetup, jobs: Sequence[EpisodeJob], world: Any):
     """Each asserted approach: start, ball, the refined subgoal and the executed path."""
-    recorded = run_episodes(setup, [EpisodeJob(j.episode, j.plan, "refined", None, j.setup) for j in jobs], record_trajectory=True)
+    recorded = run_episodes(setup, jobs, record_trajectory=True)
     figure, axis = plt.subplots(figsize=(8, 5))
     colours = plt.cm.tab10(np.linspace(0, 1, 10))
     for (episode, _, outcome), job, colour in zip(recorded, jobs, colours):

@@ -11,6 +11,7 @@ from hydra.utils import get_class
 from hri_pipeline.pipeline.context import RunContext
 from hri_pipeline.pipeline.errors import PipelineError
 from hri_pipeline.planning import (
+    BindingSpec,
     CausalStructure,
     InstantiatedPlan,
     PlanningError,
@@ -46,9 +47,20 @@ def project_path(path: str) -> Path:
 
 @dataclass(frozen=True)
 class PlannedTask:
+    """A searched plan with its causal links, instantiated for one belief; the same search
+    instantiates for other beliefs of the same problem without planning again."""
+
     result: PlanResult
     links: CausalStructure
     plan: InstantiatedPlan
+    bindings: BindingSpec
+    skills: Mapping[str, tuple[str, ...]]
+
+    def instantiate_for(self, belief: Mapping[str, float]) -> InstantiatedPlan:
+        try:
+            return instantiate(self.result, self.bindings, belief, self.skills, links=self.links)
+        except PlanningError as error:
+            raise PlanStageError(str(error)) from error
 
     def describe(self) -> str:
         r = self.result
@@ -74,12 +86,14 @@ def plan_task(ctx: RunContext, belief: Mapping[str, float]) -> PlannedTask:
     try:
         result = plan_problem(str(project_path(pddl["domain"])), str(problem_path), planner=ctx.planner)
         links = derive_causal_links(result)
-        plan = instantiate(result, load_bindings(str(project_path(pddl["bindings"]))), belief, skill_parameters(ctx))
+        bindings = load_bindings(str(project_path(pddl["bindings"])))
+        skills = skill_parameters(ctx)
+        plan = instantiate(result, bindings, belief, skills, links=links)
     except UnsolvableProblemError as error:
         raise UnsolvableError(f"unsolvable planning problem {problem_path}: {error}") from error
     except PlanningError as error:
         raise PlanStageError(str(error)) from error
-    return PlannedTask(result, links, plan)
+    return PlannedTask(result, links, plan, bindings, skills)
 
 
 def run_plan_stage(ctx: RunContext, belief: Mapping[str, float]) -> PlannedTask:

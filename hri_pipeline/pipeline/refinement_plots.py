@@ -101,14 +101,14 @@ def top_down_figure(results: Sequence[tuple[int, str, Any]], modes: tuple[str, s
     return figure
 
 
-def log_scenario_figures(ctx, setup: ExecutionSetup, tasks, beliefs, results, base_mode: str, refined_mode: str) -> None:
-    """Search space of the first episode and trajectories of a few episodes."""
+def log_scenario_figures(ctx, setup: ExecutionSetup, tasks, jobs: Sequence[EpisodeJob], results, base_mode: str, refined_mode: str) -> None:
+    """Search space of the first episode and trajectories of a few episodes (their evaluation
+    jobs run again, recording trajectories; seeded, so the same executions)."""
     s = ctx.scenario_settings
     figure_spec = s.get("figures") or {}
     n_show = int(figure_spec.get("n_trajectories", 3))
     shown = list(range(min(n_show, len(tasks))))
-    jobs = [EpisodeJob(e, tasks[e], m, _baseline_of(results, e, m), belief=beliefs[e]) for e in shown for m in (base_mode, refined_mode)]
-    recorded = run_episodes(setup, jobs, record_trajectory=True)
+    recorded = run_episodes(setup, [j for j in jobs if j.episode in shown], record_trajectory=True)
     if s.get("tasks") == "letters":
         figure = letters_figure(recorded, [tasks[e] for e in shown], (base_mode, refined_mode))
         ctx.tracker.log_figure(figure, "figures/letters_joint_space.png")
@@ -123,10 +123,3 @@ def log_scenario_figures(ctx, setup: ExecutionSetup, tasks, beliefs, results, ba
         figure = search_space_figure(tasks[0], setup.predictors, vary, chosen)
         ctx.tracker.log_figure(figure, f"figures/search_space_{vary}.png")
         plt.close(figure)
-
-
-def _baseline_of(results, episode: int, mode: str):
-    for e, m, outcome in results:
-        if e == episode and m == mode and m == "baseline":
-            return dict(outcome.free_values)
-    return None

@@ -55,8 +55,8 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
         plan, failing = assert_subgoals(plain, validity, spec, subgoal_params)
         asserted.append(bool(failing))
         setup = (action.name, params)
-        jobs.append(EpisodeJob(i, plain, "without_assertion", {}, setup))
-        jobs.append(EpisodeJob(i, plan, "with_assertion", None, setup))
+        jobs.append(EpisodeJob(i, plain, "baseline", {}, setup))  # the plain approach, no free parameters
+        jobs.append(EpisodeJob(i, plan, "refined", None, setup))  # asserted subgoals refined
     skills = sorted({action.name, spec.skill})
     execution = ExecutionSetup(
         world=ctx.world,
@@ -66,10 +66,8 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
         validity=validity,
         seed=ctx.seed,
     )
-    modes = {"without_assertion": "baseline", "with_assertion": "refined"}
-    results = run_parallel(execution, [EpisodeJob(j.episode, j.plan, modes[j.mode], j.baseline, j.setup) for j in jobs],
-                           ctx.workers, f"evaluate {ctx.scenario}", ctx.show_progress)
-    names = {v: k for k, v in modes.items()}
+    results = run_parallel(execution, jobs, ctx.workers, f"evaluate {ctx.scenario}", ctx.show_progress)
+    names = {"baseline": "without_assertion", "refined": "with_assertion"}
     results = [(e, names[m], o) for e, m, o in results]
     table = outcomes_table(results)
     table["asserted"] = table["episode"].map(dict(enumerate(asserted)))

@@ -20,9 +20,9 @@ from hri_pipeline.pipeline.action_models import ensure_duration_model
 from hri_pipeline.pipeline.context import RunContext
 from hri_pipeline.pipeline.failure_models import ensure_failure_model
 from hri_pipeline.pipeline.evaluation import EpisodeJob, ExecutionSetup, outcomes_table, paired_comparison, run_parallel
-from hri_pipeline.pipeline.planning_stage import plan_task, project_path, run_plan_stage, skill_parameters
+from hri_pipeline.pipeline.planning_stage import plan_task, run_plan_stage
 from hri_pipeline.pipeline.tasks import letter_plan, letter_waypoints, sample_beliefs
-from hri_pipeline.planning import InstantiatedPlan, instantiate as instantiate_plan, load_bindings
+from hri_pipeline.planning import InstantiatedPlan
 
 
 def build_tasks(ctx: RunContext) -> tuple[list[InstantiatedPlan], list[dict[str, float] | None]]:
@@ -36,10 +36,8 @@ def build_tasks(ctx: RunContext) -> tuple[list[InstantiatedPlan], list[dict[str,
         ]
         return plans, [None] * len(plans)
     beliefs = sample_beliefs(s["belief_sampler"], ctx.seed, int(s["n_episodes"]))
-    planned = plan_task(ctx, {**beliefs[0]})  # search once; the plan's structure is belief-free
-    bindings = load_bindings(str(project_path(s["pddl"]["bindings"])))
-    skills = skill_parameters(ctx)
-    plans = [instantiate_plan(planned.result, bindings, b, skills, links=planned.links) for b in beliefs]
+    planned = plan_task(ctx, beliefs[0])  # search once; the plan's structure is belief-free
+    plans = [planned.plan] + [planned.instantiate_for(b) for b in beliefs[1:]]
     return plans, (beliefs if s.get("apply_belief") else [None] * len(plans))
 
 
@@ -139,7 +137,7 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
     print(f"refinement wall time per optimisation: median {metrics['eval/refine_wall_median_s'] * 1000:.1f} ms, "
           f"p95 {metrics['eval/refine_wall_p95_s'] * 1000:.1f} ms")
     _oracle(ctx, setup, tasks, beliefs, table, base_mode, refined_mode)
-    refinement_plots.log_scenario_figures(ctx, setup, tasks, beliefs, results, base_mode, refined_mode)
+    refinement_plots.log_scenario_figures(ctx, setup, tasks, jobs, results, base_mode, refined_mode)
 
 
 def _refinement_wall_times(results, mode: str) -> list[float]:
