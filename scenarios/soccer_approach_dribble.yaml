@@ -40,6 +40,12 @@ models:                        # approach_ball is goto_pose towards the pose beh
     features: {goal_offset_m: 0.386}   # = robot.actions.approach_ball.features.goal_offset_m
 failure_models:                # skill -> action whose failure model marks INVALID subgoals
   approach_ball: approach_ball
+min_success_probability: 0.9   # approach only where the failure model is sure ...
+laplace: true                  # ... counting a small pure leaf as less sure (s+1)/(n+2) ...
+failure_margins:               # ... also with the start off by goto_pose's goal tolerance
+  x: 0.1
+  y: 0.1
+  phi: 0.15
 oracle:                        # brute-force execution of a grid over the free parameters
   n_episodes: 10
   points_per_parameter: 8

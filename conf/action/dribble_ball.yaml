@@ -6,7 +6,9 @@ defaults:
 name: dribble_ball
 skill:
   _target_: hri_pipeline.skills.dribble_ball.DribbleBall
-  timeout_s: 40.0
+  arcs: false             # turn-drive-turn: pivot to face the goal, straight, pivot into its heading
+  pivot_omega_radps: 0.3  # slow pivots keep the ball at the bar (turning with the ball is costly)
+  timeout_s: 60.0
 n_train: 750            # paper Table I (Pioneer, simulated): 750 episodes
 sampler:
   x: {low: -4.0, high: 4.0}

@@ -4,6 +4,7 @@ defaults:
   - /action@actions.goto_pose: goto_pose
   - /action@actions.dribble_ball: dribble_ball
   - /action@actions.approach_ball: approach_ball
+  - /action@actions.goto_pose_near_ball: goto_pose_near_ball
   - _self_
 
 name: pioneer

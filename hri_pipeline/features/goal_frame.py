@@ -10,6 +10,14 @@ robot's left/right symmetry (y_rel and phi_rel flip sign together).
 point itself (before the offset; for ``approach_ball`` the ball). A start within reach of the
 ball touches it whatever the approach, which the goal-frame coordinates only express as a
 small disc around (``goal_offset_m``, 0) that a tree cuts poorly; the distance is one split.
+
+``obstacle=("ball_x", "ball_y")`` adds where an obstacle lies: ``obs_x_rel, obs_y_rel`` in
+the goal frame (mirrored with the start), its distances from the start and from the goal, and
+its place along the straight line from start to goal (``obs_along``: 0 at the start, 1 at the
+goal) and off it (``obs_off``, unsigned). ``via_m`` adds, per distance d, ``obs_clear_<d>``:
+the obstacle's distance from the polyline start -> the point d behind the goal -> goal, the way
+a pose controller that lines up behind the goal drives. Whether the drive touches the obstacle
+is mostly "near that path", which these columns make a few splits.
 """
 
 from __future__ import annotations
@@ -32,27 +40,67 @@ class GoalFrameFeatures:
         goal_offset_m: float = 0.0,
         mirror: bool = True,
         target_distance: bool = False,
+        obstacle: Sequence[str] | None = None,
+        via_m: Sequence[float] = (),
     ) -> None:
         if len(start) != 4 or len(goal) != 4:
             raise ValueError("start and goal must each name (x, y, phi, v) parameters")
         self.start, self.goal = tuple(start), tuple(goal)
         self.goal_offset_m = float(goal_offset_m)
         self.mirror = mirror
-        self.required_parameters = self.start + self.goal
+        if obstacle is not None and len(obstacle) != 2:
+            raise ValueError("obstacle must name its (x, y) parameters")
+        self.obstacle = tuple(obstacle) if obstacle is not None else ()
+        self.via_m = tuple(float(d) for d in via_m)
+        if self.via_m and not self.obstacle:
+            raise ValueError("via_m needs an obstacle")
+        self.required_parameters = self.start + self.goal + self.obstacle
         self.target_distance = target_distance
-        self.names = ("x_rel", "y_rel", "phi_rel", "v", "v_g") + (("dist_target",) if target_distance else ())
+        self.names = (
+            ("x_rel", "y_rel", "phi_rel", "v", "v_g")
+            + (("dist_target",) if target_distance else ())
+            + (OBSTACLE_FEATURES if self.obstacle else ())
+            + tuple(f"obs_clear_{d:g}" for d in self.via_m)
+        )
 
     def transform(self, columns: Columns) -> np.ndarray:
-        x, y, phi, v, x_g, y_g, phi_g, v_g = gather(columns, self.required_parameters, "goal_frame")
+        gathered = gather(columns, self.required_parameters, "goal_frame")
+        x, y, phi, v, x_g, y_g, phi_g, v_g = gathered[:8]
         c, s = np.cos(phi_g), np.sin(phi_g)
         gx, gy = x_g - self.goal_offset_m * c, y_g - self.goal_offset_m * s
         dx, dy = x - gx, y - gy
         x_rel, y_rel = c * dx + s * dy, -s * dx + c * dy
         phi_rel = wrap_angle(phi - phi_g)
-        if self.mirror:
-            sign = np.where(y_rel < 0.0, -1.0, 1.0)
-            y_rel, phi_rel = y_rel * sign, phi_rel * sign
-        columns_out = [x_rel, y_rel, phi_rel, v, v_g]
+        sign = np.where(y_rel < 0.0, -1.0, 1.0) if self.mirror else np.ones_like(y_rel)
+        columns_out = [x_rel, y_rel * sign, phi_rel * sign, v, v_g]
         if self.target_distance:
             columns_out.append(np.hypot(x - x_g, y - y_g))
+        if self.obstacle:
+            ox, oy = gathered[8:]
+            columns_out += _obstacle_columns((x, y), (gx, gy), (ox, oy), (c, s), sign)
+            for d in self.via_m:
+                via = (gx - d * c, gy - d * s)
+                columns_out.append(np.minimum(_segment_distance((ox, oy), (x, y), via), _segment_distance((ox, oy), via, (gx, gy))))
         return np.column_stack(columns_out)
+
+
+OBSTACLE_FEATURES = ("obs_x_rel", "obs_y_rel", "obs_dist_start", "obs_dist_goal", "obs_along", "obs_off")
+
+
+def _obstacle_columns(start, goal, obstacle, goal_axes, sign) -> list[np.ndarray]:
+    """The obstacle in the goal frame and relative to the straight start-goal line."""
+    (x, y), (gx, gy), (ox, oy), (c, s) = start, goal, obstacle, goal_axes
+    dx, dy = ox - gx, oy - gy
+    length = np.maximum(np.hypot(gx - x, gy - y), 1e-9)
+    ux, uy = (gx - x) / length, (gy - y) / length
+    along = ((ox - x) * ux + (oy - y) * uy) / length
+    off = np.abs(-(ox - x) * uy + (oy - y) * ux)
+    return [c * dx + s * dy, (-s * dx + c * dy) * sign, np.hypot(ox - x, oy - y), np.hypot(dx, dy), along, off]
+
+
+def _segment_distance(point, a, b) -> np.ndarray:
+    """Distance from ``point`` to the segment a-b (all (x, y) arrays)."""
+    (px, py), (ax, ay), (bx, by) = point, a, b
+    vx, vy = bx - ax, by - ay
+    t = np.clip(((px - ax) * vx + (py - ay) * vy) / np.maximum(vx * vx + vy * vy, 1e-12), 0.0, 1.0)
+    return np.hypot(px - ax - t * vx, py - ay - t * vy)

@@ -9,7 +9,7 @@ predicts failure (the ``validity`` of the refinement objective).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 from typing import Mapping, Sequence
 
 import numpy as np
@@ -22,12 +22,15 @@ from hri_pipeline.planning import FreeParameter, InstantiatedPlan, InstantiatedS
 class SubgoalSpec:
     """How to build an asserted subgoal: the skill that reaches it, which of its parameters
     are the subgoal (goal side) and which start parameters of the failing step it replaces,
-    and the ranges of the subgoal's free parameters (keyed by the start-parameter names)."""
+    the ranges of the subgoal's free parameters (keyed by the start-parameter names), and
+    ``context``: further parameters of the inserted skill taken from the failing step (e.g.
+    ``ball_x: x_g``, where the ball lies that the leg to the subgoal must not touch)."""
 
     skill: str
     goal_parameters: tuple[str, ...]
     start_parameters: tuple[str, ...]
     ranges: Mapping[str, tuple[float, float]]
+    context: Mapping[str, str] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if len(self.goal_parameters) != len(self.start_parameters):
@@ -50,6 +53,7 @@ def insert_subgoal(plan: InstantiatedPlan, step: int, spec: SubgoalSpec, skill_p
     free = tuple(FreeParameter(f"{prefix}.{p}", *map(float, spec.ranges[p])) for p in spec.start_parameters)
     subgoal_ref = {p: f"{prefix}.{p}" for p in spec.start_parameters}
     start_of_failing = {p.name: p for p in failing.parameters if p.name in spec.start_parameters}
+    of_failing = {p.name: p for p in failing.parameters}
     goal_of_inserted = dict(zip(spec.goal_parameters, spec.start_parameters))
     inserted_params = []
     for name in skill_parameters:
@@ -57,6 +61,8 @@ def insert_subgoal(plan: InstantiatedPlan, step: int, spec: SubgoalSpec, skill_p
             inserted_params.append(StepParameter(name, free=subgoal_ref[goal_of_inserted[name]]))
         elif name in start_of_failing:
             inserted_params.append(start_of_failing[name])
+        elif spec.context.get(name) in of_failing:
+            inserted_params.append(replace(of_failing[spec.context[name]], name=name))
         else:
             raise KeyError(f"subgoal skill {spec.skill!r} parameter {name!r} is neither a start of {failing.skill!r} nor a subgoal")
     inserted = InstantiatedStep(step, spec.skill, spec.skill, (failing.args[0], prefix) if failing.args else (prefix,), tuple(inserted_params))

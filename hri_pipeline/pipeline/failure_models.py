@@ -25,12 +25,16 @@ class SuccessPredictor:
     is that sure (for a tree: the share of successes in its leaf). With ``margins`` (parameter
     -> +-delta) it must also be predicted to succeed with each of those parameters moved by
     its delta: a step starts wherever the previous one ended within its goal tolerance, so an
-    optimised subgoal must not sit on the border of the predicted-success region."""
+    optimised subgoal must not sit on the border of the predicted-success region. With
+    ``laplace`` a tree's leaf share s/n becomes (s + 1) / (n + 2): a small pure leaf (5 of 5)
+    is less sure than a large one (50 of 50), and an optimiser drawn to the region's border,
+    where leaves are small, cannot lean on it."""
 
     model: Any
     features: Any
     min_probability: float = 0.5
     margins: Mapping[str, float] = field(default_factory=dict)
+    laplace: bool = False
 
     def __call__(self, columns: Mapping[str, np.ndarray]) -> np.ndarray:
         n = len(next(iter(columns.values())))
@@ -48,7 +52,13 @@ class SuccessPredictor:
         classes = list(self.model.classes_)
         if True not in classes:
             return np.zeros(len(X), dtype=bool)
-        return self.model.predict_proba(X)[:, classes.index(True)] >= self.min_probability
+        share = self.model.predict_proba(X)[:, classes.index(True)]
+        if self.laplace:
+            if not hasattr(self.model, "tree_"):
+                raise TypeError(f"laplace success estimates need a decision tree, not {type(self.model).__name__}")
+            n = self.model.tree_.n_node_samples[self.model.apply(X)]
+            share = (share * n + 1.0) / (n + 2.0)
+        return share >= self.min_probability
 
 
 @dataclass(frozen=True)
@@ -60,8 +70,10 @@ class TrainedClassifier:
     metrics: Mapping[str, float]
     reused: bool
 
-    def predictor(self, min_probability: float = 0.5, margins: Mapping[str, float] | None = None) -> SuccessPredictor:
-        return SuccessPredictor(self.model, self.features, min_probability, dict(margins or {}))
+    def predictor(
+        self, min_probability: float = 0.5, margins: Mapping[str, float] | None = None, laplace: bool = False
+    ) -> SuccessPredictor:
+        return SuccessPredictor(self.model, self.features, min_probability, dict(margins or {}), laplace)
 
 
 def confusion_table(observed_success: np.ndarray, predicted_success: np.ndarray) -> pd.DataFrame:

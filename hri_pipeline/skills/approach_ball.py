@@ -20,7 +20,7 @@ import numpy as np
 
 from hri_pipeline.sim.soccer import SoccerWorld
 from hri_pipeline.skills.base import FAILURE_COLLISION, Outcome, check_params
-from hri_pipeline.skills.goto_pose import POSE_PARAMETERS, GotoPose, run_pose_episode
+from hri_pipeline.skills.goto_pose import POSE_PARAMETERS, GotoPose, goal_of, run_pose_episode
 from hri_pipeline.skills.pose_control import State
 
 FAILURE_BALL_MISSED = "ball_missed"
@@ -35,6 +35,29 @@ def robot_goal_behind_ball(
         ball_y - centre_to_ball_m * math.sin(phi_g),
         phi_g,
         v_g,
+    )
+
+
+def place_robot_and_ball(world: SoccerWorld, params: Mapping[str, float], ball: tuple[float, float]) -> None:
+    """A fresh episode with the ball at ``ball`` and the robot at the start in ``params``."""
+    world.reset_episode()
+    world.set_ball(*ball)
+    world.set_robot_state(params["x"], params["y"], params["phi"], params["v"])
+
+
+def drive_minding_ball(
+    world: SoccerWorld, goto_pose: GotoPose, goal: State, rng: np.random.Generator, record_trajectory: bool
+) -> Outcome:
+    """goto_pose's controller towards ``goal``; touching the ball fails with ``collision``."""
+    return run_pose_episode(
+        world,
+        goto_pose.controller,
+        goal,
+        rng,
+        goto_pose.timeout_s,
+        record_trajectory,
+        failure_check=lambda _world, touched: FAILURE_COLLISION if touched else None,
+        watch_ball=True,
     )
 
 
@@ -63,9 +86,7 @@ class ApproachBall:
 
     def reset_to(self, world: SoccerWorld, params: Mapping[str, float]) -> None:
         check_params(self, params)
-        world.reset_episode()
-        world.set_ball(params["x_g"], params["y_g"])
-        world.set_robot_state(params["x"], params["y"], params["phi"], params["v"])
+        place_robot_and_ball(world, params, (params["x_g"], params["y_g"]))
 
     def execute(
         self,
@@ -75,16 +96,35 @@ class ApproachBall:
         record_trajectory: bool = False,
     ) -> Outcome:
         check_params(self, params)
-        outcome = run_pose_episode(
-            world,
-            self.goto_pose.controller,
-            self.robot_goal(world, params),
-            rng,
-            self.goto_pose.timeout_s,
-            record_trajectory,
-            failure_check=lambda _world, touched: FAILURE_COLLISION if touched else None,
-            watch_ball=True,
-        )
+        outcome = drive_minding_ball(world, self.goto_pose, self.robot_goal(world, params), rng, record_trajectory)
         if outcome.success and world.ball_drift_m() > self.capture_m:
             return replace(outcome, success=False, failure=FAILURE_BALL_MISSED)
         return outcome
+
+
+class GotoPoseNearBall(ApproachBall):
+    """goto_pose with a ball lying at (``ball_x``, ``ball_y``) on the field: the same
+    ball-unaware controller towards the pose goal, and touching the ball is a ``collision``
+    failure. Its failure model predicts which drives pass the ball cleanly (the leg to an
+    asserted subgoal near the ball); the ball parameters only lay out the world in
+    ``reset_to``."""
+
+    name = "goto_pose_near_ball"
+    parameter_names = POSE_PARAMETERS + ("ball_x", "ball_y")
+
+    def __init__(self, goto_pose: GotoPose | None = None) -> None:
+        super().__init__(goto_pose=goto_pose)
+
+    def reset_to(self, world: SoccerWorld, params: Mapping[str, float]) -> None:
+        check_params(self, params)
+        place_robot_and_ball(world, params, (params["ball_x"], params["ball_y"]))
+
+    def execute(
+        self,
+        world: SoccerWorld,
+        params: Mapping[str, float],
+        rng: np.random.Generator,
+        record_trajectory: bool = False,
+    ) -> Outcome:
+        check_params(self, params)
+        return drive_minding_ball(world, self.goto_pose, goal_of(params), rng, record_trajectory)

@@ -1,17 +1,21 @@
 """``dribble_ball``: move the ball held at the bar from (x, y) to (x_g, y_g).
 
 Parameters ``x, y`` and ``x_g, y_g`` are BALL positions (so approach_ball's goal is
-dribble_ball's start), ``phi, phi_g`` robot headings, ``v, v_g`` robot speeds. The robot
-centre behind the ball follows a path planned once at the start: the shortest Dubins path
-(forward only, turning radius at least ``turn_radius_m``) from its pose to the goal pose, with
-a speed profile planned along it (``v_max``, gentle acceleration/braking, and on the arcs the
-speed at which |v * omega| stays under the lateral-acceleration cap). Turning with the ball is
-therefore slow and costly (which is what makes the angle of approach matter for the next
-step), and the duration is a smooth, repeatable function of the task: noise only perturbs the
-tracking, which a path-following law corrects without changing the plan. If tracking ends
-off the goal, goto_pose's polar controller finishes. The ball is held by a point-to-point
-constraint of small ``max_force_n``; when it drifts more than ``ball_lost_m`` from the bar the
-constraint is removed and the step fails with ``ball_lost``.
+dribble_ball's start), ``phi, phi_g`` robot headings, ``v, v_g`` robot speeds. The ball is held
+by a point-to-point constraint of small ``max_force_n``; when it drifts more than
+``ball_lost_m`` from the bar the constraint is removed and the step fails with ``ball_lost``.
+
+The robot centre behind the ball follows a plan made once at the start, tracked by a
+path-following law (noise perturbs the tracking, not the plan). With ``arcs=False`` (the
+Pioneer's configuration) the plan is turn-drive-turn: stop, pivot slowly in place to face the
+goal (``pivot_omega_radps``: the ball must stay at the bar), drive straight with a speed
+profile (``v_max``, gentle acceleration and braking), pivot into the goal heading. Turning with
+the ball is therefore slow and costly, which is what makes the angle of approach matter for
+the next step, and the duration is a smooth, repeatable function of the task. With
+``arcs=True`` the plan may also drive forward-only Dubins paths (turning radius
+``turn_radius_m``, arc speed under the lateral-acceleration cap), starting and/or ending with
+pivots of ``pivot_candidates`` sizes: faster, but the choice between arcs and pivots makes the
+duration harder to learn. If tracking ends off the goal, goto_pose's polar controller finishes.
 """
 
 from __future__ import annotations
@@ -137,6 +141,8 @@ class PathDribbleController:
         pivot_omega_radps: float = 0.8,
         pivot_alpha_radps2: float = 1.5,
         pivot_candidates: int = 12,
+        straight_heading_rad: float = 0.35,
+        arcs: bool = True,
     ) -> None:
         self.limits = limits
         self.tolerance = tolerance
@@ -148,6 +154,8 @@ class PathDribbleController:
         self.pivot_omega_radps = pivot_omega_radps
         self.pivot_alpha_radps2 = pivot_alpha_radps2
         self.pivot_candidates = pivot_candidates
+        self.straight_heading_rad = straight_heading_rad
+        self.arcs = arcs
         self.fallback = PolarPoseController(limits, PolarGains(), tolerance)
         self.reset()
 
@@ -160,6 +168,7 @@ class PathDribbleController:
         self._pivot_to: float | None = None
         self._chosen = False
         self._end_turn = 0.0
+        self._straight = False
         self._end_pivot_done = False
         self._omega_cmd = 0.0
         self.fallback.reset(v_mps)
@@ -173,21 +182,27 @@ class PathDribbleController:
         angle = abs(angle)
         return angle / w + w / a if angle > w * w / a else 2.0 * math.sqrt(angle / a)
 
-    def choose_start(self, state: State, goal: State) -> None:
-        """Drive off at once, or first stop and pivot in place (slowly: the ball must stay),
-        and/or end with a pivot into the goal heading: the combination whose planned duration
-        is shortest, decided once (coarse candidates, so a short goal is not a Dubins loop)."""
+    def choose_start(self, state: State, goal: State) -> float:
+        """Decide once how to start and end and return the planned duration: the exact
+        turn-drive-turn, or (``arcs``) drive off at once or first stop and pivot in place,
+        and/or end with a pivot into the goal heading, whichever combination is planned
+        shortest (coarse candidates, so a short goal is not a Dubins loop)."""
         v0 = max(state[3], 0.0)
         a = self.limits.a_max_mps2
         stop = v0 * v0 / (2.0 * a)
         stopped = (state[0] + stop * math.cos(state[2]), state[1] + stop * math.sin(state[2]))
         n = self.pivot_candidates
-        turns = [0.0] + [wrap(_TWO_PI * i / n) for i in range(1, n)]
+        turns = [0.0] + [wrap(_TWO_PI * i / n) for i in range(1, n)] if self.arcs else []
+        # plus the exact turn-drive-turn: pivot to face the goal, straight, pivot into its
+        # heading (always short for a near goal, where a forward-only Dubins path may loop)
+        bearing = math.atan2(goal[1] - stopped[1], goal[0] - stopped[0])
+        exact_first, exact_last = wrap(bearing - state[2]), wrap(goal[2] - bearing)
         best = (math.inf, 0.0, 0.0)
-        for t0 in turns:
+        for t0 in turns + [exact_first]:
+            last = [exact_last] if t0 == exact_first else []
             start = (state[0], state[1], state[2], 0.0) if t0 == 0.0 else (*stopped, state[2] + t0, 0.0)
             lead = 0.0 if t0 == 0.0 else v0 / a + self._pivot_time(t0)
-            for t1 in turns:
+            for t1 in turns + last:
                 end = (goal[0], goal[1], goal[2] - t1, goal[3] if t1 == 0.0 else 0.0)
                 path = dubins_path(start, end, self.turn_radius_m, step=0.1)
                 t = lead + self._profile(path, end, v0 if t0 == 0.0 else 0.0)[1] + self._pivot_time(t1)
@@ -196,6 +211,8 @@ class PathDribbleController:
         _, t0, t1 = best
         self._pivot_to = None if t0 == 0.0 else state[2] + t0
         self._end_turn = t1
+        self._straight = t0 == exact_first and t1 == exact_last
+        return best[0]
 
     def _pivot(self, target: float, state: State, dt_s: float) -> tuple[float, float] | None:
         """Stop, then turn in place to ``target`` with a gentle omega profile; None when done."""
@@ -235,11 +252,26 @@ class PathDribbleController:
             return goal
         return (goal[0], goal[1], goal[2] - self._end_turn, 0.0)
 
-    def plan(self, state: State, goal: State) -> None:
-        goal = self._path_goal(goal)
-        path = dubins_path(state, goal, self.turn_radius_m)
-        v, _ = self._profile(path, goal, max(self._v_cmd, 0.0))
-        self._path, self._speed, self._index = path, v, 0
+    def plan(self, state: State, goal: State, heading: float | None = None) -> None:
+        """The path from the current position (after a pivot: with its intended ``heading``;
+        the tracking law absorbs the pivot's small error). When an end pivot is planned, the
+        straight line to the goal competes with the Dubins path: near the goal a small
+        position or heading error turns the Dubins path into a loop."""
+        target = self._path_goal(goal)
+        start = state if heading is None else (state[0], state[1], heading, state[3])
+        v0 = max(self._v_cmd, 0.0)
+        options = [] if self._straight else [(dubins_path(start, target, self.turn_radius_m), target)]
+        bearing = math.atan2(target[1] - start[1], target[0] - start[0])
+        if self._straight or (self._end_turn != 0.0 and abs(wrap(bearing - start[2])) <= self.straight_heading_rad):
+            length = math.hypot(target[0] - start[0], target[1] - start[1])
+            line = _sample_word((start[0], start[1], bearing, 0.0), "S", (length / self.turn_radius_m,), self.turn_radius_m, 0.02)
+            options.append((line, (target[0], target[1], bearing, 0.0)))
+        best = math.inf
+        for path, end in options:
+            v, duration = self._profile(path, end, v0)
+            duration += self._pivot_time(wrap(goal[2] - end[2])) if self._end_turn != 0.0 else 0.0
+            if duration < best:
+                best, self._path, self._speed, self._index = duration, path, v, 0
 
     # -- tracking --------------------------------------------------------------------------
     def command(self, state: State, goal: State, dt_s: float) -> tuple[float, float]:
@@ -249,12 +281,13 @@ class PathDribbleController:
             if not self._chosen:
                 self._chosen = True
                 self.choose_start(state, goal)
+            heading = None
             if self._pivot_to is not None:
                 out = self._pivot(self._pivot_to, state, dt_s)
                 if out is not None:
                     return out
-                self._pivot_to = None
-            self.plan(state, goal)
+                heading, self._pivot_to = self._pivot_to, None
+            self.plan(state, goal, heading)
         path = self._path
         lo, hi = self._index, min(len(path), self._index + 40)
         d2 = (path[lo:hi, 0] - state[0]) ** 2 + (path[lo:hi, 1] - state[1]) ** 2
@@ -308,6 +341,9 @@ class DribbleBall:
         omega_max_radps: float = 0.8,
         lateral_accel_max_mps2: float = 0.25,
         turn_radius_m: float = 0.5,
+        pivot_omega_radps: float = 0.8,
+        pivot_candidates: int = 12,
+        arcs: bool = True,
         max_force_n: float = 1.0,
         ball_lost_m: float = 0.05,
         capture_m: float = 0.15,
@@ -324,6 +360,9 @@ class DribbleBall:
             MotionLimits(v_max_mps, a_max_mps2, omega_max_radps, lateral_accel_max_mps2),
             PoseTolerance(position_tolerance_m, heading_tolerance_rad, speed_tolerance_mps),
             turn_radius_m=turn_radius_m,
+            pivot_omega_radps=pivot_omega_radps,
+            pivot_candidates=pivot_candidates,
+            arcs=arcs,
         )
 
     def start_state(self, world: SoccerWorld) -> dict[str, float]:

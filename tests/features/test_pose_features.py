@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from hri_pipeline.features import JointFeatures, PoseFeatures, RawFeatures, wrap_angle
+from hri_pipeline.features import GoalFrameFeatures, JointFeatures, PoseFeatures, RawFeatures, wrap_angle
 
 
 def columns(**values):
@@ -118,3 +118,30 @@ def test_goal_frame_target_distance_is_from_the_unshifted_goal():
     c = columns(x=3.0, y=-4.0, phi=0.0, v=0.0, x_g=0.0, y_g=0.0, phi_g=1.0, v_g=0.0)
     assert f.transform(c)[0, -1] == pytest.approx(5.0)  # the ball, not the robot goal behind it
     assert GoalFrameFeatures().names == ("x_rel", "y_rel", "phi_rel", "v", "v_g")
+
+
+def test_goal_frame_obstacle_relative_to_the_line_from_start_to_goal():
+    f = GoalFrameFeatures(obstacle=("ball_x", "ball_y"))
+    cols = {"x": np.array([0.0, 0.0]), "y": np.array([0.0, 0.0]), "phi": np.zeros(2), "v": np.zeros(2),
+            "x_g": np.array([2.0, 2.0]), "y_g": np.zeros(2), "phi_g": np.zeros(2), "v_g": np.zeros(2),
+            "ball_x": np.array([1.0, 3.0]), "ball_y": np.array([-0.5, 0.0])}
+    row = dict(zip(f.names, f.transform(cols).T))
+    assert row["obs_along"] == pytest.approx([0.5, 1.5])     # halfway along / beyond the goal
+    assert row["obs_off"] == pytest.approx([0.5, 0.0])
+    assert row["obs_dist_start"] == pytest.approx([np.hypot(1, 0.5), 3.0])
+    assert row["obs_dist_goal"] == pytest.approx([np.hypot(1, 0.5), 1.0])
+    assert row["obs_x_rel"] == pytest.approx([-1.0, 1.0])
+    with pytest.raises(KeyError, match="ball_x"):
+        f.transform({k: v for k, v in cols.items() if k != "ball_x"})
+
+
+def test_goal_frame_obstacle_clearance_from_the_path_via_a_point_behind_the_goal():
+    f = GoalFrameFeatures(obstacle=("ball_x", "ball_y"), via_m=(1.0,))
+    # start (0, 2) beside the goal (0, 0) heading +x: the path runs via (-1, 0)
+    cols = dict(x=0.0, y=2.0, phi=0.0, v=0.0, x_g=0.0, y_g=0.0, phi_g=0.0, v_g=0.0)
+    cols = {k: np.array([v, v]) for k, v in cols.items()}
+    cols |= {"ball_x": np.array([-1.5, 1.0]), "ball_y": np.array([0.0, 0.0])}
+    clear = f.transform(cols)[:, f.names.index("obs_clear_1")]
+    assert clear == pytest.approx([0.5, 1.0])  # from the via point; from the goal
+    with pytest.raises(ValueError, match="obstacle"):
+        GoalFrameFeatures(via_m=(1.0,))

@@ -76,3 +76,48 @@ def test_success_predictor_margins_keep_subgoals_off_the_border():
     points = {"x": np.array([-1.0, -0.1, 0.1])}
     assert plain(points).tolist() == [True, True, False]
     assert robust(points).tolist() == [True, False, False]
+
+
+def test_context_parameters_of_the_inserted_leg_come_from_the_failing_step():
+    spec = SubgoalSpec("goto_pose_near_ball", SPEC.goal_parameters, SPEC.start_parameters, SPEC.ranges,
+                       {"ball_x": "x_g", "ball_y": "y_g"})
+    plan, asserted = assert_subgoals(approach(2.0), FAILURE, spec, POSE + ("ball_x", "ball_y"))
+    leg = plan.steps[0]
+    assert asserted == (0,) and leg.skill == "goto_pose_near_ball"
+    assert leg.bound["ball_x"] == 0.0 and leg.bound["ball_y"] == 0.0  # the approach's ball
+
+
+def test_leg_predicted_to_touch_the_ball_makes_the_subgoal_invalid():
+    """With a failure model for the leg too, the refined subgoal avoids legs through the ball."""
+    spec = SubgoalSpec("goto_pose_near_ball", SPEC.goal_parameters, SPEC.start_parameters, SPEC.ranges,
+                       {"ball_x": "x_g", "ball_y": "y_g"})
+    plan, _ = assert_subgoals(approach(2.0), FAILURE, spec, POSE + ("ball_x", "ball_y"))
+
+    def leg_clear_of_ball(c):  # stand-in: the straight leg from (2, 0) must pass the ball by 1 m
+        return np.abs(np.asarray(c["y_g"])) >= 1.0
+
+    predictors = {"goto_pose_near_ball": lambda c: np.hypot(c["x_g"] - c["x"], c["y_g"] - c["y"]),
+                  "approach_ball": lambda c: np.hypot(c["x_g"] - c["x"], c["y_g"] - c["y"])}
+    optimizer = GridOptimizer(points_per_dim=9)
+    free = refine_step(plan, predictors, 0, "refined", optimizer, np.random.default_rng(0), {}, validity=FAILURE)
+    guarded = refine_step(plan, predictors, 0, "refined", optimizer, np.random.default_rng(0), {},
+                          validity={**FAILURE, "goto_pose_near_ball": leg_clear_of_ball})
+    assert abs(dict(zip(plan.free_names, free.values))["subgoal0.y"]) < 1.0  # shortest: past the ball
+    assert abs(dict(zip(plan.free_names, guarded.values))["subgoal0.y"]) >= 1.0
+    assert np.isfinite(guarded.predicted_s).all()
+
+
+def test_laplace_estimate_distrusts_small_pure_leaves():
+    from sklearn.tree import DecisionTreeClassifier
+
+    from hri_pipeline.features import RawFeatures
+    from hri_pipeline.pipeline.failure_models import SuccessPredictor
+
+    # success on [0, 1) from 3 samples, on [2, 3) from 40; failure elsewhere
+    x = np.concatenate([np.linspace(0, 0.9, 3), np.linspace(2, 2.9, 40), np.linspace(-2, -0.5, 20), np.linspace(1.2, 1.8, 20)])
+    success = (x >= 0) & ((x < 1) | (x >= 2))
+    model = DecisionTreeClassifier(random_state=0).fit(x[:, None], success)
+    points = {"x": np.array([0.5, 2.5, -1.0])}
+    assert SuccessPredictor(model, RawFeatures(["x"]), 0.9)(points).tolist() == [True, True, False]
+    laplace = SuccessPredictor(model, RawFeatures(["x"]), 0.9, laplace=True)
+    assert laplace(points).tolist() == [False, True, False]  # 4/5 < 0.9 <= 41/42

@@ -104,3 +104,17 @@ def test_outcome_is_set_by_the_start_pose_not_the_noise(world, start, expect_suc
     assert [o.success for o in outcomes] == [expect_success] * 3, outcomes
     if not expect_success:
         assert {o.failure for o in outcomes} == {FAILURE_COLLISION}
+
+
+def test_goto_pose_near_ball_fails_when_it_drives_through_the_ball(world):
+    from hri_pipeline.skills.approach_ball import GotoPoseNearBall
+
+    skill = GotoPoseNearBall()
+    through = dict(x=-2.0, y=0.0, phi=0.0, v=0.0, x_g=2.0, y_g=0.0, phi_g=0.0, v_g=0.0, ball_x=0.0, ball_y=0.0)
+    skill.reset_to(world, through)
+    assert skill.execute(world, through, np.random.default_rng(0)).failure == FAILURE_COLLISION
+    past = {**through, "ball_y": 1.5}
+    skill.reset_to(world, past)
+    out = skill.execute(world, past, np.random.default_rng(0))
+    assert out.success, out
+    assert world.ball_position() == pytest.approx((0.0, 1.5), abs=1e-3)  # untouched

@@ -31,8 +31,9 @@ def params(x, y, phi, v, x_g, y_g, phi_g, v_g):
         params(-1, 1, -0.5, 0.2, 1.0, -1.0, -1.5, 0.2),
     ],
 )
-def test_keeps_ball_and_arrives(world, p):
-    skill = DribbleBall()
+@pytest.mark.parametrize("arcs", [True, False])
+def test_keeps_ball_and_arrives(world, p, arcs):
+    skill = DribbleBall(arcs=arcs, pivot_omega_radps=0.8 if arcs else 0.4)
     skill.reset_to(world, p)
     assert world.ball_drift_m() < 0.01
     out = skill.execute(world, p, np.random.default_rng(0), record_trajectory=True)
@@ -86,3 +87,30 @@ def test_approach_goal_feeds_dribble_start(world):
     assert math.hypot(start["x"] - 0.0, start["y"] - 0.5) < 0.05  # the ball, still in place
     out = dribble.execute(world, dict(start, x_g=2.0, y_g=1.5, phi_g=0.8, v_g=0.0), np.random.default_rng(1))
     assert out.success, out
+
+
+def test_turn_drive_turn_pivots_in_place_and_costs_time_per_radian(world):
+    skill = DribbleBall(arcs=False, pivot_omega_radps=0.4)
+    durations = []
+    for heading in (0.0, 1.0, 2.0, 3.0):  # start heading off the straight line to the goal
+        p = params(-1.5, 0, heading, 0, 1.5, 0, 0, 0)
+        skill.reset_to(world, p)
+        out = skill.execute(world, p, np.random.default_rng(0), record_trajectory=True)
+        assert out.success, out
+        durations.append(out.duration_s)
+        if heading == 3.0:  # the first seconds: turning on the spot with the ball
+            early = out.trajectory[out.trajectory[:, 0] < 4.0]
+            assert np.ptp(early[:, 1]) < 0.1 and np.ptp(early[:, 2]) < 0.1
+    steps = np.diff(durations)
+    assert np.all(steps > 0.6 * 1.0 / 0.4)  # each radian more is pivoted at <= 0.4 rad/s
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2, 3, 4])
+def test_near_goal_off_heading_does_not_loop(world, seed):
+    """A goal 0.3 m away, 0.9 rad to the left: a forward-only arc path there is a loop; the
+    pivot-straight-pivot plan (replanned from where the pivot ended) takes seconds."""
+    skill = DribbleBall(turn_radius_m=0.8, omega_max_radps=0.5)
+    p = params(3.42, -1.89, 1.91, 0.28, 3.11, -1.91, 2.82, 0.0)
+    skill.reset_to(world, p)
+    out = skill.execute(world, p, np.random.default_rng(seed))
+    assert out.success and out.duration_s < 6.0, out

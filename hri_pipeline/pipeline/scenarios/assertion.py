@@ -14,7 +14,7 @@ from hri_pipeline.pipeline import assertion_plots
 from hri_pipeline.pipeline.assertion import SubgoalSpec, assert_subgoals
 from hri_pipeline.pipeline.context import RunContext
 from hri_pipeline.pipeline.evaluation import EpisodeJob, ExecutionSetup, outcomes_table, run_parallel
-from hri_pipeline.pipeline.failure_models import ensure_failure_model
+from hri_pipeline.pipeline.failure_models import TrainedClassifier, ensure_failure_model
 from hri_pipeline.pipeline.sampling import episode_rng, parse_sampler, sample_parameters
 from hri_pipeline.pipeline.scenarios.refinement import predictors_for
 from hri_pipeline.planning import InstantiatedPlan, InstantiatedStep, StepParameter
@@ -29,18 +29,16 @@ def bound_plan(skill: str, params: dict[str, float], order: Sequence[str]) -> In
 def subgoal_spec(ctx: RunContext) -> SubgoalSpec:
     s = ctx.scenario_settings["subgoal"]
     return SubgoalSpec(str(s["skill"]), tuple(s["goal_parameters"]), tuple(s["start_parameters"]),
-                       {k: tuple(map(float, v)) for k, v in s["ranges"].items()})
+                       {k: tuple(map(float, v)) for k, v in s["ranges"].items()}, dict(s.get("context") or {}))
 
 
 def run(ctx: RunContext, stages: Sequence[str]) -> None:
     s = ctx.scenario_settings
     action = ctx.action(str(s["action"]))
-    failure = ensure_failure_model(ctx, action)
+    failure = _trained_failure_model(ctx, action.name, "failure")
+    leg_name = s["subgoal"].get("failure_model")  # the leg to the subgoal must succeed too
+    leg = _trained_failure_model(ctx, str(leg_name), "leg_failure") if leg_name else None
     metrics = {k: v for k, v in failure.metrics.items() if k.startswith("failure/")}
-    ctx.tracker.log_metrics(metrics)
-    print(f"\nfailure model of {action.name}: {100 * metrics['failure/accuracy']:.1f} % of "
-          f"{int(failure.metrics['collect/n_test'])} held-out episodes correct "
-          f"(observed fail rate {100 * metrics['failure/observed_fail_rate']:.0f} %)")
     if "evaluate" not in stages:
         return
     spec = subgoal_spec(ctx)
@@ -48,7 +46,11 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
     subgoal_params = get_class(ctx.action(spec.skill).collection.skill["_target_"]).parameter_names
     distributions = parse_sampler(action.collection.sampler, tuple(skill_class.parameter_names))
     episodes = [sample_parameters(distributions, episode_rng(ctx.seed, "eval", i)) for i in range(int(s["n_episodes"]))]
-    validity = {action.name: failure.predictor(float(s.get("min_success_probability", 0.5)), s.get("failure_margins"))}
+    validity = {action.name: failure.predictor(float(s.get("min_success_probability", 0.5)), s.get("failure_margins"),
+                                               bool(s.get("laplace", False)))}
+    if leg is not None:
+        validity[spec.skill] = leg.predictor(float(s["subgoal"].get("min_success_probability", 0.5)),
+                                             s["subgoal"].get("failure_margins"), bool(s.get("laplace", False)))
     jobs, asserted = [], []
     for i, params in enumerate(episodes):
         plain = bound_plan(action.name, params, skill_class.parameter_names)
@@ -98,3 +100,14 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
     figure = assertion_plots.approaches_figure(execution, [jobs[2 * i + 1] for i in shown], ctx.world)
     ctx.tracker.log_figure(figure, "figures/asserted_approaches.png")
     assertion_plots.close(figure)
+
+
+def _trained_failure_model(ctx: RunContext, action: str, prefix: str) -> TrainedClassifier:
+    """The action's tracked (or newly trained) failure model, its held-out scores logged."""
+    trained = ensure_failure_model(ctx, ctx.action(action))
+    scores = {k: v for k, v in trained.metrics.items() if k.startswith("failure/")}
+    ctx.tracker.log_metrics({k.replace("failure/", f"{prefix}/", 1): v for k, v in scores.items()})
+    print(f"\nfailure model of {action}: {100 * scores['failure/accuracy']:.1f} % of "
+          f"{int(trained.metrics['collect/n_test'])} held-out episodes correct "
+          f"(observed fail rate {100 * scores['failure/observed_fail_rate']:.0f} %)")
+    return trained

@@ -57,12 +57,13 @@ def predictors_for(ctx: RunContext, skills: Sequence[str]) -> dict[str, Any]:
 
 
 def failure_validity(
-    ctx: RunContext, mapping: Mapping[str, str], min_probability: float = 0.5, margins: Mapping[str, float] | None = None
+    ctx: RunContext, mapping: Mapping[str, str], min_probability: float = 0.5,
+    margins: Mapping[str, float] | None = None, laplace: bool = False,
 ) -> dict[str, Any]:
     """Skill -> success predictor of the action whose failure model guards it (robust to the
     start-state ``margins``); refinement treats predicted failures as INVALID."""
     return {
-        skill: ensure_failure_model(ctx, ctx.action(action)).predictor(min_probability, margins)
+        skill: ensure_failure_model(ctx, ctx.action(action)).predictor(min_probability, margins, laplace)
         for skill, action in mapping.items()
     }
 
@@ -103,7 +104,7 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
         optimizer=ctx.optimizer,
         predictors=predictors,
         validity=failure_validity(ctx, s.get("failure_models") or {}, float(s.get("min_success_probability", 0.5)),
-                                  s.get("failure_margins") or {}),
+                                  s.get("failure_margins") or {}, bool(s.get("laplace", False))),
         seed=ctx.seed,
     )
     base_mode, refined_mode = str(s.get("baseline_mode", "greedy")), str(s.get("refined_mode", "refined"))
