@@ -10,6 +10,7 @@ import numpy as np
 import pandas as pd
 from hydra.utils import instantiate
 from sklearn.base import clone
+from sklearn.tree import DecisionTreeClassifier
 
 from hri_pipeline.models import rules_text
 from hri_pipeline.pipeline import failure_plots
@@ -47,17 +48,32 @@ class SuccessPredictor:
 
     def _at(self, columns: Mapping[str, np.ndarray]) -> np.ndarray:
         X = self.features.transform(columns)
+        if isinstance(self.model, DecisionTreeClassifier) and self.model.n_outputs_ == 1:
+            return self._tree_verdict(X)
+        if self.laplace:
+            raise TypeError(f"laplace success estimates need a decision tree, not {type(self.model).__name__}")
         if self.min_probability <= 0.5 or not hasattr(self.model, "predict_proba"):
             return np.asarray(self.model.predict(X)).astype(bool)
         classes = list(self.model.classes_)
         if True not in classes:
             return np.zeros(len(X), dtype=bool)
-        share = self.model.predict_proba(X)[:, classes.index(True)]
+        return self.model.predict_proba(X)[:, classes.index(True)] >= self.min_probability
+
+    def _tree_verdict(self, X: np.ndarray) -> np.ndarray:
+        """The tree's leaf statistics read directly (the optimiser's hot path: scikit-learn's
+        input validation would cost more than the lookup); same thresholds as ``predict``."""
+        classes = list(self.model.classes_)
+        if True not in classes:
+            return np.zeros(len(X), dtype=bool)
+        tree = self.model.tree_
+        leaves = tree.apply(np.ascontiguousarray(X, dtype=np.float32))
+        weights = tree.value[leaves, 0, :]
+        share = weights[:, classes.index(True)] / weights.sum(axis=1)
         if self.laplace:
-            if not hasattr(self.model, "tree_"):
-                raise TypeError(f"laplace success estimates need a decision tree, not {type(self.model).__name__}")
-            n = self.model.tree_.n_node_samples[self.model.apply(X)]
+            n = tree.n_node_samples[leaves]
             share = (share * n + 1.0) / (n + 2.0)
+        if self.min_probability <= 0.5 and not self.laplace:
+            return share > 0.5  # predict(): the first class (False) wins a tie
         return share >= self.min_probability
 
 

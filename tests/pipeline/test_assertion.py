@@ -121,3 +121,21 @@ def test_laplace_estimate_distrusts_small_pure_leaves():
     assert SuccessPredictor(model, RawFeatures(["x"]), 0.9)(points).tolist() == [True, True, False]
     laplace = SuccessPredictor(model, RawFeatures(["x"]), 0.9, laplace=True)
     assert laplace(points).tolist() == [False, True, False]  # 4/5 < 0.9 <= 41/42
+
+
+def test_tree_fast_path_agrees_with_scikit_learn():
+    from sklearn.tree import DecisionTreeClassifier
+
+    from hri_pipeline.features import RawFeatures
+    from hri_pipeline.pipeline.failure_models import SuccessPredictor
+
+    rng = np.random.default_rng(0)
+    X = rng.uniform(-1, 1, (400, 2))
+    y = (X[:, 0] + 0.3 * rng.normal(size=400)) > 0
+    model = DecisionTreeClassifier(min_samples_leaf=5, max_depth=5, random_state=0).fit(X, y)
+    points = {"a": rng.uniform(-1, 1, 300), "b": rng.uniform(-1, 1, 300)}
+    Xp = np.column_stack([points["a"], points["b"]])
+    for threshold in (0.5, 0.8):
+        fast = SuccessPredictor(model, RawFeatures(["a", "b"]), threshold)(points)
+        slow = model.predict(Xp) if threshold == 0.5 else model.predict_proba(Xp)[:, 1] >= threshold
+        assert fast.tolist() == np.asarray(slow, dtype=bool).tolist()
