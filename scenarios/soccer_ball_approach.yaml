@@ -8,20 +8,20 @@ action: approach_ball          # robot.actions.approach_ball: sampler = the rand
 n_episodes: 100
 min_success_probability: 0.9   # the approach from the subgoal: only where the failure model is sure ...
 laplace: true                  # ... counting a small pure leaf as less sure: (s+1)/(n+2) ...
-failure_margins: {x: 0.1, y: 0.1, phi: 0.2}   # ... also with the subgoal missed by goto_pose's tolerance
+failure_margins: {x: 0.2, y: 0.2, phi: 0.4}   # ... also with the subgoal missed by twice goto_pose's tolerance
 subgoal:
   skill: goto_pose_near_ball   # reaches the asserted subgoal (goto_pose, with the ball lying there)
   goal_parameters: [x_g, y_g, phi_g, v_g]
   start_parameters: [x, y, phi, v]
   context: {ball_x: x_g, ball_y: y_g}   # the ball it must not push: the approach's ball
+  aligned: {phi: phi_g}        # the subgoal faces the way the approach must arrive: no U-turn next to the ball
   failure_model: goto_pose_near_ball    # subgoals whose leg is predicted to touch the ball are INVALID
   min_success_probability: 0.9
   failure_margins: {ball_x: 0.25, ball_y: 0.25}   # ... also with the ball 25 cm off: keeps the leg clear of it
-  ranges:                      # where the subgoal may lie (field, m; rad; m/s)
+  ranges:                      # where the subgoal may lie (field, m; m/s)
     x: [-4.5, 4.5]
     y: [-2.5, 2.5]
-    phi: [-3.14159, 3.14159]
-    v: [0.0, 0.5]
+    v: [0.0, 0.05]             # (nearly) stop there: a moving start carries its turn rate, which the model cannot see
 models:                        # duration predictors for refining the subgoal
   approach_ball:
     action: goto_pose

@@ -24,18 +24,24 @@ class SubgoalSpec:
     are the subgoal (goal side) and which start parameters of the failing step it replaces,
     the ranges of the subgoal's free parameters (keyed by the start-parameter names), and
     ``context``: further parameters of the inserted skill taken from the failing step (e.g.
-    ``ball_x: x_g``, where the ball lies that the leg to the subgoal must not touch)."""
+    ``ball_x: x_g``, where the ball lies that the leg to the subgoal must not touch), and
+    ``aligned``: subgoal parameters that are not free but equal to one of the failing step's
+    (e.g. ``phi: phi_g``: the subgoal faces the way the failing step must arrive)."""
 
     skill: str
     goal_parameters: tuple[str, ...]
     start_parameters: tuple[str, ...]
     ranges: Mapping[str, tuple[float, float]]
     context: Mapping[str, str] = field(default_factory=dict)
+    aligned: Mapping[str, str] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if len(self.goal_parameters) != len(self.start_parameters):
             raise ValueError("subgoal goal_parameters and start_parameters must pair up one to one")
-        missing = [p for p in self.start_parameters if p not in self.ranges]
+        unknown = sorted(set(self.aligned) - set(self.start_parameters))
+        if unknown:
+            raise KeyError(f"assertion.aligned names {unknown}, which are not subgoal start_parameters")
+        missing = [p for p in self.start_parameters if p not in self.ranges and p not in self.aligned]
         if missing:
             raise KeyError(f"assertion.ranges has no range for subgoal parameters {missing}")
 
@@ -50,15 +56,22 @@ def insert_subgoal(plan: InstantiatedPlan, step: int, spec: SubgoalSpec, skill_p
     """A new plan with ``spec.skill`` inserted before ``step`` (which then starts at the subgoal)."""
     failing = plan.steps[step]
     prefix = f"subgoal{step}"
-    free = tuple(FreeParameter(f"{prefix}.{p}", *map(float, spec.ranges[p])) for p in spec.start_parameters)
-    subgoal_ref = {p: f"{prefix}.{p}" for p in spec.start_parameters}
-    start_of_failing = {p.name: p for p in failing.parameters if p.name in spec.start_parameters}
     of_failing = {p.name: p for p in failing.parameters}
+    free_names = [p for p in spec.start_parameters if p not in spec.aligned]
+    free = tuple(FreeParameter(f"{prefix}.{p}", *map(float, spec.ranges[p])) for p in free_names)
+
+    def subgoal(p: str, name: str) -> StepParameter:
+        """Subgoal parameter ``p`` as the step parameter ``name``: free, or aligned."""
+        if p in spec.aligned:
+            return replace(of_failing[spec.aligned[p]], name=name)
+        return StepParameter(name, free=f"{prefix}.{p}")
+
+    start_of_failing = {p.name: p for p in failing.parameters if p.name in spec.start_parameters}
     goal_of_inserted = dict(zip(spec.goal_parameters, spec.start_parameters))
     inserted_params = []
     for name in skill_parameters:
         if name in goal_of_inserted:
-            inserted_params.append(StepParameter(name, free=subgoal_ref[goal_of_inserted[name]]))
+            inserted_params.append(subgoal(goal_of_inserted[name], name))
         elif name in start_of_failing:
             inserted_params.append(start_of_failing[name])
         elif spec.context.get(name) in of_failing:
@@ -68,7 +81,7 @@ def insert_subgoal(plan: InstantiatedPlan, step: int, spec: SubgoalSpec, skill_p
     inserted = InstantiatedStep(step, spec.skill, spec.skill, (failing.args[0], prefix) if failing.args else (prefix,), tuple(inserted_params))
     moved = InstantiatedStep(
         step + 1, failing.skill, failing.action, ((prefix,) + failing.args[1:]) if failing.args else (prefix,),
-        tuple(StepParameter(p.name, free=subgoal_ref[p.name]) if p.name in subgoal_ref else p for p in failing.parameters),
+        tuple(subgoal(p.name, p.name) if p.name in spec.start_parameters else p for p in failing.parameters),
     )
     later = tuple(InstantiatedStep(s.index + 1, s.skill, s.action, s.args, s.parameters) for s in plan.steps[step + 1 :])
     return InstantiatedPlan(plan.steps[:step] + (inserted, moved) + later, plan.free_parameters + free, plan.causal_links)

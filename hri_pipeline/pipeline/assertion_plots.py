@@ -27,7 +27,8 @@ def approaches_figure(setup: ExecutionSetup, jobs: Sequence[EpisodeJob], world: 
         axis.add_patch(plt.Circle((params["x_g"], params["y_g"]), 0.11, color="orange", zorder=3))
         sub = {k.split(".", 1)[1]: v for k, v in outcome.free_values.items() if k.startswith("subgoal")}
         if sub:
-            axis.arrow(sub["x"], sub["y"], 0.3 * np.cos(sub["phi"]), 0.3 * np.sin(sub["phi"]), width=0.03, color=colour)
+            heading = sub.get("phi", params["phi_g"])  # an aligned subgoal faces the approach heading
+            axis.arrow(sub["x"], sub["y"], 0.3 * np.cos(heading), 0.3 * np.sin(heading), width=0.03, color=colour)
         axis.plot([], [], color=colour, label=f"episode {episode}: {'success' if outcome.success else outcome.steps[-1].failure}")
     axis.set_aspect("equal")
     axis.grid(alpha=0.3)

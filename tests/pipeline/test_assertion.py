@@ -139,3 +139,14 @@ def test_tree_fast_path_agrees_with_scikit_learn():
         fast = SuccessPredictor(model, RawFeatures(["a", "b"]), threshold)(points)
         slow = model.predict(Xp) if threshold == 0.5 else model.predict_proba(Xp)[:, 1] >= threshold
         assert fast.tolist() == np.asarray(slow, dtype=bool).tolist()
+
+
+def test_aligned_subgoal_parameter_is_the_failing_steps_not_free():
+    spec = SubgoalSpec("goto_pose", SPEC.goal_parameters, SPEC.start_parameters,
+                       {k: v for k, v in SPEC.ranges.items() if k != "phi"}, aligned={"phi": "phi_g"})
+    plan, _ = assert_subgoals(approach(2.0), FAILURE, spec, POSE)
+    leg, app = plan.steps
+    assert plan.free_names == ("subgoal0.x", "subgoal0.y", "subgoal0.v")
+    assert leg.bound["phi_g"] == 0.0 and app.bound["phi"] == 0.0  # arrive facing the approach heading
+    with pytest.raises(KeyError, match="aligned"):
+        SubgoalSpec("goto_pose", ("x_g",), ("x",), {"x": (0, 1)}, aligned={"phi": "phi_g"})

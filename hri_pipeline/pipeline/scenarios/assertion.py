@@ -29,7 +29,8 @@ def bound_plan(skill: str, params: dict[str, float], order: Sequence[str]) -> In
 def subgoal_spec(ctx: RunContext) -> SubgoalSpec:
     s = ctx.scenario_settings["subgoal"]
     return SubgoalSpec(str(s["skill"]), tuple(s["goal_parameters"]), tuple(s["start_parameters"]),
-                       {k: tuple(map(float, v)) for k, v in s["ranges"].items()}, dict(s.get("context") or {}))
+                       {k: tuple(map(float, v)) for k, v in s["ranges"].items()}, dict(s.get("context") or {}),
+                       dict(s.get("aligned") or {}))
 
 
 def run(ctx: RunContext, stages: Sequence[str]) -> None:
