@@ -78,6 +78,10 @@ class ApproachBall:
         """The robot-centre state ``x, y, phi, v`` as the world is now."""
         return world.robot_state().as_dict()
 
+    def ball(self, params: Mapping[str, float]) -> tuple[float, float]:
+        """Where the parameters say the ball lies."""
+        return params["x_g"], params["y_g"]
+
     def robot_goal(self, world: SoccerWorld, params: Mapping[str, float]) -> State:
         return robot_goal_behind_ball(
             params["x_g"], params["y_g"], params["phi_g"], params["v_g"],
@@ -86,7 +90,7 @@ class ApproachBall:
 
     def reset_to(self, world: SoccerWorld, params: Mapping[str, float]) -> None:
         check_params(self, params)
-        place_robot_and_ball(world, params, (params["x_g"], params["y_g"]))
+        place_robot_and_ball(world, params, self.ball(params))
 
     def execute(
         self,
@@ -97,6 +101,10 @@ class ApproachBall:
     ) -> Outcome:
         check_params(self, params)
         outcome = drive_minding_ball(world, self.goto_pose, self.robot_goal(world, params), rng, record_trajectory)
+        return self.checked_arrival(world, outcome)
+
+    def checked_arrival(self, world: SoccerWorld, outcome: Outcome) -> Outcome:
+        """On arrival the ball must lie in the bar's pocket (else ``ball_missed``)."""
         if outcome.success and world.ball_drift_m() > self.capture_m:
             return replace(outcome, success=False, failure=FAILURE_BALL_MISSED)
         return outcome
@@ -115,16 +123,11 @@ class GotoPoseNearBall(ApproachBall):
     def __init__(self, goto_pose: GotoPose | None = None) -> None:
         super().__init__(goto_pose=goto_pose)
 
-    def reset_to(self, world: SoccerWorld, params: Mapping[str, float]) -> None:
-        check_params(self, params)
-        place_robot_and_ball(world, params, (params["ball_x"], params["ball_y"]))
+    def ball(self, params: Mapping[str, float]) -> tuple[float, float]:
+        return params["ball_x"], params["ball_y"]
 
-    def execute(
-        self,
-        world: SoccerWorld,
-        params: Mapping[str, float],
-        rng: np.random.Generator,
-        record_trajectory: bool = False,
-    ) -> Outcome:
-        check_params(self, params)
-        return drive_minding_ball(world, self.goto_pose, goal_of(params), rng, record_trajectory)
+    def robot_goal(self, world: SoccerWorld, params: Mapping[str, float]) -> State:
+        return goal_of(params)
+
+    def checked_arrival(self, world: SoccerWorld, outcome: Outcome) -> Outcome:
+        return outcome  # a pose goal: the ball is only something not to touch
