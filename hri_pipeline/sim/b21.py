@@ -150,6 +150,11 @@ class B21Kinematics:
         s = self.client.getLinkState(self.body, self.tool_link, computeForwardKinematics=1)
         return np.array(s[4]), np.array(s[5])
 
+    def joint_inertia(self, q_rad: Sequence[float]) -> np.ndarray:
+        """Diagonal of the arm's joint-space mass matrix at ``q_rad`` (kg m^2): the inertia
+        each joint's drive accelerates, which grows with how far the arm is stretched out."""
+        return np.diag(np.asarray(self.client.calculateMassMatrix(self.body, [float(q) for q in q_rad])))
+
     def solve(
         self,
         position_m: Sequence[float],

@@ -91,6 +91,12 @@ class KitchenWorld(SimWorld):
     horizontal tool drags the forearm over the table, a vertical one loses 0.15 m of reach), so
     a held cup stays upright whatever the heading. ``stow_tool_m`` is the tool point of the
     rest/carry pose in the base frame (x forward, z up from the floor), pointing forward.
+
+    Torque-limited arm (``arm_rated_tool_m``, a tool point in the base frame, pointing
+    forward): the joint drives reach ``arm_qddot_max_radps2`` up to the joint inertia of the arm
+    stretched out to that point; a motion through a configuration with more inertia about a
+    joint (the arm further out) gets that joint's limit scaled down by the ratio (constant
+    torque, ``arm_acceleration_limits``). None: the same limits everywhere.
     """
 
     def __init__(
@@ -106,6 +112,7 @@ class KitchenWorld(SimWorld):
         geometry: B21Geometry | None = None,
         arm_qdot_max_radps: float | Sequence[float] = 0.75,
         arm_qddot_max_radps2: float | Sequence[float] = 1.0,
+        arm_rated_tool_m: Sequence[float] | None = None,
         arm_position_gain: float = 0.3,
         arm_force_scale: float = 2.0,
         stow_tool_m: Sequence[float] = (0.45, 0.0, 1.00),
@@ -174,6 +181,7 @@ class KitchenWorld(SimWorld):
         if stow.position_error_m > 1e-3 or stow.orientation_error_rad > 1e-2:
             raise ValueError(f"stow_tool_m {tuple(stow_tool_m)} is out of the arm's reach")
         self.rest_q_rad = stow.q_rad
+        self.rated_inertia = None if arm_rated_tool_m is None else self._rated_inertia(arm_rated_tool_m)
         self.q_min_rad, self.q_max_rad = self.kinematics.q_min_rad, self.kinematics.q_max_rad
 
         self._constraint_id: int | None = None
@@ -380,6 +388,22 @@ class KitchenWorld(SimWorld):
             c.resetBaseVelocity(robot, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
             self.step_physics()
         return self.robot_touches_table()
+
+    def _rated_inertia(self, tool_m: Sequence[float]) -> np.ndarray:
+        rated = self.solve_ik(tool_m, 0.0, self.rest_q_rad)
+        if rated.position_error_m > 1e-3 or rated.orientation_error_rad > 1e-2:
+            raise ValueError(f"arm_rated_tool_m {tuple(tool_m)} is out of the arm's reach")
+        return self.kinematics.joint_inertia(rated.q_rad)
+
+    def arm_acceleration_limits(self, q_from: Sequence[float], q_to: Sequence[float]) -> np.ndarray:
+        """Per-joint acceleration limits (rad/s^2) of a motion from ``q_from`` to ``q_to``: the
+        nominal ones, scaled down where the joint inertia at either end or half-way exceeds
+        the rated inertia."""
+        if self.rated_inertia is None:
+            return self.arm_qddot_max_radps2.copy()
+        a, b = np.asarray(q_from, dtype=float), np.asarray(q_to, dtype=float)
+        inertia = np.max([self.kinematics.joint_inertia(q) for q in (a, 0.5 * (a + b), b)], axis=0)
+        return self.arm_qddot_max_radps2 * np.minimum(1.0, self.rated_inertia / inertia)
 
     def solve_ik(
         self, tool_position_base_m: Sequence[float], yaw_base_rad: float, seed_q_rad: Sequence[float]

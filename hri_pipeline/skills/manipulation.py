@@ -58,6 +58,7 @@ class ArmTolerances:
     ik_position_m: float = 0.005
     ik_orientation_rad: float = 0.03
     settle_timeout_s: float = 2.0
+    settle_gain_per_s: float = 2.0
 
 
 class ArmController:
@@ -69,13 +70,17 @@ class ArmController:
     def move_joints(
         self, world: KitchenWorld, q_goal: Sequence[float], rng: np.random.Generator
     ) -> str | None:
-        """Servo from the measured joints to ``q_goal`` (at rest); return a failure or None."""
+        """Servo from the measured joints to ``q_goal`` (at rest); return a failure or None.
+
+        After the profile has ended the set-point integrates the measured error
+        (``settle_gain_per_s``), so a joint that sags under gravity (finite servo stiffness,
+        most with the arm stretched out) still settles within the tolerance."""
         tol = self.tolerances
         q0, _ = world.measure_arm(rng)
         goal = np.asarray(q_goal, dtype=float)
         plan = plan_synchronised(
             np.asarray(q0), np.zeros(6), goal, np.zeros(6),
-            world.arm_qdot_max_radps, world.arm_qddot_max_radps2,
+            world.arm_qdot_max_radps, world.arm_acceleration_limits(q0, goal),
         )
         n_sub, dt = world.substeps_per_control, world.dt_physics_s
         n_ticks = int(math.ceil((plan.duration_s + tol.settle_timeout_s) / world.dt_control_s))
@@ -84,9 +89,11 @@ class ArmController:
         qd_ref[t >= plan.duration_s] = 0.0
         q_rows, qd_rows = q_ref.tolist(), qd_ref.tolist()
         goal_list = goal.tolist()
+        bias = np.zeros(6)
         for k in range(n_ticks):
             rows = slice(k * n_sub, (k + 1) * n_sub)
-            if world.step_arm(q_rows[rows], qd_rows[rows], rng):
+            targets = q_rows[rows] if not bias.any() else (q_ref[rows] + bias).tolist()
+            if world.step_arm(targets, qd_rows[rows], rng):
                 return FAILURE_COLLISION
             if (k + 1) * n_sub * dt < plan.duration_s:
                 continue
@@ -96,6 +103,7 @@ class ArmController:
                 for a, b, v in zip(q, goal_list, qd)
             ):
                 return None
+            bias += tol.settle_gain_per_s * world.dt_control_s * (goal - np.asarray(q))
         return FAILURE_TIMEOUT
 
     def move_tool(

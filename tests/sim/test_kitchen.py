@@ -107,3 +107,26 @@ def test_drive_reports_driving_into_a_table(world):
     hits = [world.drive(0.5, 0.0, rng, watch_ball=True) for _ in range(120)]
     assert any(hits)
     assert world.robot_touches_table()
+
+
+def test_stretched_out_arm_accelerates_slower():
+    with KitchenWorld(arm_rated_tool_m=(0.8, 0.0, 0.7)) as w:
+        rest, nominal = w.rest_q_rad, w.arm_qddot_max_radps2
+        near = w.solve_ik((0.6, 0.0, 0.7), 0.0, rest).q_rad
+        far = w.solve_ik((1.05, 0.0, 0.7), 0.0, rest).q_rad
+        np.testing.assert_allclose(w.arm_acceleration_limits(rest, near)[:2], nominal[:2])
+        limits = w.arm_acceleration_limits(rest, far)
+        assert np.all(limits <= nominal)
+        assert limits[0] < 0.7 * nominal[0] and limits[1] < 0.7 * nominal[1]  # base and shoulder
+        np.testing.assert_allclose(limits[3:], nominal[3:], rtol=0.02)  # the wrist hardly feels it
+        np.testing.assert_allclose(limits, w.arm_acceleration_limits(far, rest))
+
+
+def test_fixed_arm_limits_without_a_rated_reach(world):
+    far = world.solve_ik((1.05, 0.0, 0.7), 0.0, world.rest_q_rad).q_rad
+    np.testing.assert_array_equal(world.arm_acceleration_limits(world.rest_q_rad, far), world.arm_qddot_max_radps2)
+
+
+def test_rated_reach_out_of_reach_is_rejected():
+    with pytest.raises(ValueError, match="arm_rated_tool_m"):
+        KitchenWorld(arm_rated_tool_m=(3.0, 0.0, 0.7))

@@ -11,7 +11,7 @@ import pytest
 from hri_pipeline.sim.kitchen import KitchenWorld
 from hri_pipeline.skills.base import FAILURE_UNREACHABLE, Skill
 from hri_pipeline.skills.goto_pose import GotoPose
-from hri_pipeline.skills.manipulation import FAILURE_NOT_HOLDING, PickUp, PutDown, Reach
+from hri_pipeline.skills.manipulation import FAILURE_NOT_HOLDING, ArmTolerances, PickUp, PutDown, Reach
 
 
 @pytest.fixture(scope="module")
@@ -46,6 +46,30 @@ def test_reach_arrives_at_reachable_pregrasp_poses(world):
         assert 0.05 < np.linalg.norm(tool - grasp) < 0.15  # pre-grasp: approach_m before it
     assert 1.0 < min(durations) and max(durations) < 5.0
     assert max(durations) - min(durations) > 0.3  # depends on where the cup is
+
+
+@pytest.mark.parametrize("skill_type", [PickUp, PutDown])
+def test_stretched_out_arm_settles_and_takes_longer(skill_type):
+    """At the edge of the reach the joints sag under gravity: the settle integral still brings
+    them within tolerance (without it, half of these episodes time out)."""
+    with KitchenWorld(arm_rated_tool_m=(0.8, 0.0, 0.7)) as w:
+        far, near = [], []
+        for seed in range(4):
+            for y, out in ((-1.16, far), (-0.7, near)):
+                p = params(w, 0.0, y, 0.5 * math.pi, 0.0, 0.0)
+                skill = skill_type()
+                skill.reset_to(w, p)
+                outcome = skill.execute(w, p, np.random.default_rng(seed))
+                assert outcome.success, (y, seed, outcome)
+                out.append(outcome.duration_s)
+        assert min(far) > max(near) + 3.0  # torque-limited base and shoulder: slow far out
+        timeouts = 0
+        for seed in range(4):
+            p = params(w, 0.0, -1.16, 0.5 * math.pi, 0.0, 0.0)
+            skill = skill_type(tolerances=ArmTolerances(settle_gain_per_s=0.0))
+            skill.reset_to(w, p)
+            timeouts += skill.execute(w, p, np.random.default_rng(seed)).failure == "timeout"
+        assert timeouts > 0
 
 
 @pytest.mark.parametrize("obj", [(0.0, 1.5), (1.5, -0.8), (0.0, -0.45)])
