@@ -49,9 +49,9 @@ failure_models:                # each arm skill's own failure model (unreachable
   pick_up: pick_up             # guards where the base may stand
   put_down: put_down
 min_success_probability: 0.9   # stand only where the failure model is sure ...
-failure_margins:               # ... also with the base off by goto_pose's goal tolerance
-  x: 0.1
-  y: 0.1
+failure_margins:               # ... also with the base off by goto_pose's goal tolerance (0.1 m,
+  x: 0.15                      # 0.15 rad) in any direction: a shift of 0.15 along x or y moves
+  y: 0.15                      # the base >= 0.106 m towards or away from any cup
   phi: 0.15
 figures:
   n_trajectories: 3
