@@ -10,6 +10,7 @@ import numpy as np
 import pandas as pd
 from hydra.utils import instantiate
 from sklearn.base import clone
+from sklearn.tree import BaseDecisionTree
 
 from hri_pipeline.models import rules_text
 from hri_pipeline.pipeline import failure_plots
@@ -48,7 +49,16 @@ class SuccessPredictor:
         classes = list(self.model.classes_)
         if True not in classes:
             return np.zeros(len(X), dtype=bool)
-        return self.model.predict_proba(X)[:, classes.index(True)] >= self.min_probability
+        return _success_proba(self.model, X)[:, classes.index(True)] >= self.min_probability
+
+
+def _success_proba(model: Any, X: np.ndarray) -> np.ndarray:
+    """``predict_proba``; a fitted scikit-learn tree skips its per-call input validation for
+    finite rows (the same float32 conversion it would make: identical values, several times
+    faster inside an optimiser's objective)."""
+    if isinstance(model, BaseDecisionTree) and np.isfinite(X).all():
+        return model.predict_proba(np.ascontiguousarray(X, dtype=np.float32), check_input=False)
+    return model.predict_proba(X)
 
 
 @dataclass(frozen=True)

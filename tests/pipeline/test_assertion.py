@@ -76,3 +76,23 @@ def test_success_predictor_margins_keep_subgoals_off_the_border():
     points = {"x": np.array([-1.0, -0.1, 0.1])}
     assert plain(points).tolist() == [True, True, False]
     assert robust(points).tolist() == [True, False, False]
+
+
+@pytest.mark.parametrize("learner", ["tree", "forest"])
+def test_success_probability_threshold_matches_predict_proba(learner):
+    from sklearn.ensemble import RandomForestClassifier
+    from sklearn.tree import DecisionTreeClassifier
+
+    from hri_pipeline.features import RawFeatures
+    from hri_pipeline.pipeline.failure_models import SuccessPredictor
+
+    rng = np.random.default_rng(0)
+    X = rng.uniform(-2, 2, size=(400, 2))
+    y = (X[:, 0] + 0.3 * rng.standard_normal(400)) < 0.0  # noisy border: leaves of mixed purity
+    model = (DecisionTreeClassifier(min_samples_leaf=20, random_state=0) if learner == "tree"
+             else RandomForestClassifier(n_estimators=5, random_state=0)).fit(X, y)
+    points = {"a": rng.uniform(-2, 2, 300), "b": rng.uniform(-2, 2, 300)}
+    sure = SuccessPredictor(model, RawFeatures(["a", "b"]), min_probability=0.8)(points)
+    expected = model.predict_proba(np.column_stack([points["a"], points["b"]]))[:, 1] >= 0.8
+    np.testing.assert_array_equal(sure, expected)
+    assert 0 < sure.sum() < len(sure)
