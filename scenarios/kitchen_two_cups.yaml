@@ -60,9 +60,9 @@ failure_models:                # each arm skill's own failure model (unreachable
   put_down: put_down
 min_success_probability: 0.9   # stand only where the failure model is sure ...
 failure_margins:               # ... also with the base off by goto_pose's goal tolerance (0.1 m,
-  x: 0.15                      # 0.15 rad) in any direction: a shift of 0.15 along x or y moves
-  y: 0.15                      # the base >= 0.106 m towards or away from any cup
-  phi: 0.15
+  x: 0.17                      # 0.15 rad) in any direction plus ~1-2 cm of where the hand holds
+  y: 0.17                      # the cup: a shift of 0.17 along x or y moves the base >= 0.12 m
+  phi: 0.15                    # towards or away from any cup
 figures:
   n_trajectories: 3
 paper: "Kitchen (Sc. 2): n=100, t_g 91.7 s, t_s 85.4 s, 6.6 %, p=0.00"
