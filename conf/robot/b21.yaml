@@ -21,7 +21,8 @@ world:
   room_width_m: 6.0
   arm_qdot_max_radps: 0.75
   arm_qddot_max_radps2: 1.0
-  arm_rated_tool_m: [0.8, 0.0, 0.7]   # torque-limited: nominal accelerations up to the inertia of this reach, slower beyond
+  arm_rated_tool_m: [0.8, 0.0, 0.7]   # drives rated for the arm reaching 0.8 m at table height:
+                                      # further out, base and shoulder accelerate slower
   physics_hz: 60.0
   control_hz: 20.0
 actions:

@@ -9,9 +9,11 @@ and a fixed pitch below the horizontal (the world's ``tool_pitch_rad``):
 
 * ``ArmController.move_tool``: inverse kinematics (joint limits; a solution that misses the
   pose by more than a tolerance is ``unreachable``), then ``move_joints``: a synchronised
-  time-optimal joint profile under the arm's speed/acceleration limits
-  (``joint_trajectory.plan_synchronised``) fed to the joint servos at the physics rate, until
-  the measured joints have settled at the goal. Touching a table is a ``collision``.
+  time-optimal joint profile under the arm's speed limits and the world's acceleration limits
+  for that motion (lower with the arm stretched out: ``KitchenWorld.arm_acceleration_limits``;
+  ``joint_trajectory.plan_synchronised``) fed to the joint servos at the physics rate, until
+  the measured joints have settled at the goal (the set-point integrates the remaining error
+  once the profile has ended). Touching a table is a ``collision``.
 * ``reach``: stow pose -> pre-grasp (``approach_m`` above the grasp point). Table I's
   "B21 reach".
 * ``pick_up``: reach, descend, grasp (the world's fixed-constraint gripper closes if the tool
@@ -51,7 +53,8 @@ FAILURE_MISPLACED = "misplaced"
 
 @dataclass(frozen=True)
 class ArmTolerances:
-    """When a joint motion has arrived, and how exact an IK solution must be."""
+    """When a joint motion has arrived, and how exact an IK solution must be;
+    ``settle_gain_per_s``: integral gain on the joint error while settling (0: none)."""
 
     joint_position_rad: float = 0.01
     joint_velocity_radps: float = 0.05
