@@ -8,7 +8,8 @@ and approaches it along the tool axis, which points from the arm column towards 
 and a fixed pitch below the horizontal (the world's ``tool_pitch_rad``):
 
 * ``ArmController.move_tool``: inverse kinematics (joint limits; a solution that misses the
-  pose by more than a tolerance is ``unreachable``), then ``move_joints``: a synchronised
+  pose by more than a tolerance, seeded from the current joints and again from the stow
+  pose, is ``unreachable``), then ``move_joints``: a synchronised
   time-optimal joint profile under the arm's speed limits and the world's acceleration limits
   for that motion (lower with the arm stretched out: ``KitchenWorld.arm_acceleration_limits``;
   ``joint_trajectory.plan_synchronised``) fed to the joint servos at the physics rate, until
@@ -32,6 +33,7 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
+from hri_pipeline.sim.b21 import IKSolution
 from hri_pipeline.sim.kitchen import KitchenWorld
 from hri_pipeline.skills.base import (
     FAILURE_COLLISION,
@@ -118,13 +120,20 @@ class ArmController:
     ) -> str | None:
         """IK for the tool at a base-frame point, pointing at heading ``yaw_base_rad`` (and the
         world's tool pitch), then ``move_joints``; ``unreachable`` if the IK misses by more
-        than the tolerance."""
+        than the tolerance, also when solved again from the stow pose (seeded from the current
+        joints, a wrist close to its singularity can drift into a twisted, less extended
+        solution)."""
         q_now, _ = world.arm_joint_state()
         solution = world.solve_ik(tool_base_m, yaw_base_rad, q_now)
-        tol = self.tolerances
-        if solution.position_error_m > tol.ik_position_m or solution.orientation_error_rad > tol.ik_orientation_rad:
+        if not self._within(solution):
+            solution = world.solve_ik(tool_base_m, yaw_base_rad, world.rest_q_rad)
+        if not self._within(solution):
             return FAILURE_UNREACHABLE
         return self.move_joints(world, solution.q_rad, rng)
+
+    def _within(self, solution: IKSolution) -> bool:
+        tol = self.tolerances
+        return solution.position_error_m <= tol.ik_position_m and solution.orientation_error_rad <= tol.ik_orientation_rad
 
     def hold(self, world: KitchenWorld, duration_s: float, rng: np.random.Generator) -> str | None:
         """Keep the arm where it is for ``duration_s``."""

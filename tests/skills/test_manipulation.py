@@ -11,7 +11,7 @@ import pytest
 from hri_pipeline.sim.kitchen import KitchenWorld
 from hri_pipeline.skills.base import FAILURE_UNREACHABLE, Skill
 from hri_pipeline.skills.goto_pose import GotoPose
-from hri_pipeline.skills.manipulation import FAILURE_NOT_HOLDING, ArmTolerances, PickUp, PutDown, Reach
+from hri_pipeline.skills.manipulation import FAILURE_NOT_HOLDING, ArmController, ArmTolerances, PickUp, PutDown, Reach
 
 
 @pytest.fixture(scope="module")
@@ -70,6 +70,18 @@ def test_stretched_out_arm_settles_and_takes_longer(skill_type):
             skill.reset_to(w, p)
             timeouts += skill.execute(w, p, np.random.default_rng(seed)).failure == "timeout"
         assert timeouts > 0
+
+
+def test_ik_missed_from_a_twisted_wrist_is_solved_again_from_the_stow_pose(world):
+    twisted = [-0.135, 1.012, -2.023, -0.225, -0.053, 0.22]  # wrist near its singularity, as after a put_down lift
+    target, yaw = (1.109, -0.122, 0.706), -0.124  # near the edge of the reach
+    world.reset_episode()
+    world.prepare_goto_pose()
+    world.set_robot_state(0.0, 0.0, 0.0)
+    world.set_arm(twisted)
+    assert world.solve_ik(target, yaw, twisted).position_error_m > ArmTolerances().ik_position_m
+    assert ArmController().move_tool(world, target, yaw, np.random.default_rng(0)) is None
+    assert np.linalg.norm(world.tool_position() - np.asarray(target)) < 0.01
 
 
 @pytest.mark.parametrize("obj", [(0.0, 1.5), (1.5, -0.8), (0.0, -0.45)])
