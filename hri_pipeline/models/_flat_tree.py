@@ -9,6 +9,7 @@ Traversal is vectorised: all rows advance one level per step, leaves point to th
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -49,7 +50,7 @@ class FlatTree:
             depth[i] = depth[self.parent[i]] + 1
         return depth
 
-    @property
+    @cached_property
     def max_depth(self) -> int:
         return int(self.depths().max())
 
@@ -62,8 +63,10 @@ class FlatTree:
             node = up
         return steps[::-1]
 
+    @cached_property
     def _traversal_arrays(self) -> tuple[np.ndarray, ...]:
-        """Arrays in which leaves send every row to themselves (threshold +inf, own id)."""
+        """Arrays in which leaves send every row to themselves (threshold +inf, own id);
+        computed once (the tree is immutable), as is ``max_depth``."""
         leaf = self.is_leaf
         own = np.arange(self.n_nodes, dtype=np.intp)
         feature = np.where(leaf, 0, self.feature).astype(np.intp)
@@ -76,7 +79,7 @@ class FlatTree:
         """Leaf id reached by each row of ``X`` (shape (n, n_features))."""
         X = np.ascontiguousarray(X, dtype=np.float64)
         out = np.empty(X.shape[0], dtype=np.intp)
-        arrays = self._traversal_arrays()
+        arrays = self._traversal_arrays
         depth = self.max_depth
         for start in range(0, X.shape[0], _CHUNK_ROWS):
             out[start : start + _CHUNK_ROWS] = _descend(X[start : start + _CHUNK_ROWS], arrays, depth)
@@ -86,7 +89,7 @@ class FlatTree:
         """Tree traversal plus one dot product with the reached leaf's model."""
         X = np.ascontiguousarray(X, dtype=np.float64)
         out = np.empty(X.shape[0], dtype=np.float64)
-        arrays = self._traversal_arrays()
+        arrays = self._traversal_arrays
         depth = self.max_depth
         for start in range(0, X.shape[0], _CHUNK_ROWS):
             rows = X[start : start + _CHUNK_ROWS]
