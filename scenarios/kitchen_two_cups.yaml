@@ -63,6 +63,8 @@ failure_margins:               # ... also with the base off by goto_pose's goal 
   x: 0.17                      # 0.15 rad) in any direction plus ~1-2 cm of where the hand holds
   y: 0.17                      # the cup: a shift of 0.17 along x or y moves the base >= 0.12 m
   phi: 0.15                    # towards or away from any cup
+optimizer_settings:            # per optimizer (by name): stop once the summed predicted duration
+  genetic: {tol: 0.01}         # improves by < 10 ms over `patience` generations
 figures:
   n_trajectories: 3
 paper: "Kitchen (Sc. 2): n=100, t_g 91.7 s, t_s 85.4 s, 6.6 %, p=0.00"

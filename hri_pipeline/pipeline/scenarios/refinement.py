@@ -13,11 +13,12 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 import pandas as pd
-from hydra.utils import instantiate
+from hydra.utils import get_class, instantiate
 
 from hri_pipeline.pipeline import refinement_plots
 from hri_pipeline.pipeline.action_models import ensure_duration_model
 from hri_pipeline.pipeline.context import RunContext
+from hri_pipeline.pipeline.errors import ConfigError
 from hri_pipeline.pipeline.failure_models import ensure_failure_model
 from hri_pipeline.pipeline.evaluation import EpisodeJob, ExecutionSetup, outcomes_table, paired_comparison, run_parallel
 from hri_pipeline.pipeline.planning_stage import plan_task, run_plan_stage
@@ -67,6 +68,20 @@ def failure_validity(
     }
 
 
+def scenario_optimizer(ctx: RunContext) -> dict[str, Any]:
+    """The run's optimizer config with the scenario's settings for that optimizer
+    (``optimizer_settings``: optimizer name -> constructor arguments; none: unchanged)."""
+    by_name = ctx.scenario_settings.get("optimizer_settings") or {}
+    name = getattr(get_class(ctx.optimizer["_target_"]), "name", "")
+    spec = {**ctx.optimizer, **dict(by_name.get(name) or {})}
+    if name in by_name:
+        try:
+            instantiate(spec)
+        except Exception as error:  # hydra wraps the constructor's TypeError/ValueError
+            raise ConfigError(f"scenario.optimizer_settings.{name}: {error}") from error
+    return spec
+
+
 def _skills_in(tasks: Sequence[InstantiatedPlan]) -> list[str]:
     return sorted({step.skill for plan in tasks for step in plan.steps})
 
@@ -100,7 +115,7 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
     setup = ExecutionSetup(
         world=ctx.world,
         skills={name: ctx.action(name).collection.skill for name in skills},
-        optimizer=ctx.optimizer,
+        optimizer=scenario_optimizer(ctx),
         predictors=predictors,
         validity=failure_validity(ctx, s.get("failure_models") or {}, float(s.get("min_success_probability", 0.5)),
                                   s.get("failure_margins") or {}),
