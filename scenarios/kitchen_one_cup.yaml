@@ -1,7 +1,8 @@
 # Kitchen scenario 1 (paper Sec. IV-A, Table III): the B21 brings a cup from one table to another.
 # Plan: goto_pose -> pick_up -> goto_pose -> put_down. Free: where the base stands at each
-# table and its heading (pddl/kitchen/bindings.yaml). Greedy: each step optimised alone;
-# refined: the current and next step. Stand poses the reachability model rejects are INVALID.
+# table and its heading (pddl/kitchen/bindings.yaml). Greedy: each step optimised alone (its
+# stand pose still accepted by every later arm step there); refined: the whole remaining chain
+# (refined_mode: chain). Stand poses the arm skills' failure models reject are INVALID.
 name: kitchen_one_cup
 kind: refinement
 stages: [plan, train, evaluate]

@@ -430,7 +430,8 @@ class KitchenWorld(SimWorld):
 
     def grasp(self, name: str, tolerance_m: float) -> bool:
         """Fix cup ``name`` to the tool if the tool point is within ``tolerance_m`` of its
-        grasp point (keeping their current relative pose); return whether it did."""
+        grasp point; return whether it did. The closing fingers (along the tool's horizontal y
+        axis) centre the cup between them; along the other two tool axes it stays where it was."""
         if self._held is not None:
             return False
         if float(np.linalg.norm(self.tool_position() - self.cup_grasp_point(name))) > tolerance_m:
@@ -440,6 +441,9 @@ class KitchenWorld(SimWorld):
         cup_pos, cup_orn = c.getBasePositionAndOrientation(self.cup_ids[name])
         inv_pos, inv_orn = c.invertTransform(tool[4], tool[5])
         rel_pos, rel_orn = c.multiplyTransforms(inv_pos, inv_orn, cup_pos, cup_orn)
+        rel_pos = (rel_pos[0], 0.0, rel_pos[2])
+        centred, _ = c.multiplyTransforms(tool[4], tool[5], rel_pos, (0.0, 0.0, 0.0, 1.0))
+        self.set_body_pose(self.cup_ids[name], centred, cup_orn)
         cid = c.createConstraint(
             self.robot_id, self.tool_link, self.cup_ids[name], -1, p.JOINT_FIXED, (0, 0, 0),
             rel_pos, (0, 0, 0), parentFrameOrientation=rel_orn,

@@ -72,6 +72,16 @@ def test_stretched_out_arm_settles_and_takes_longer(skill_type):
         assert timeouts > 0
 
 
+def test_gripper_centres_the_cup_between_its_fingers(world):
+    p = params(world, *REACHABLE[1])
+    for seed in range(3):  # base sensing noise: the tool arrives a few mm off the cup axis
+        PickUp().reset_to(world, p)
+        assert PickUp().execute(world, p, np.random.default_rng(seed)).success
+        bottom = world.held_cup_bottom_in_tool()
+        assert abs(bottom[1]) < 1e-3  # along the fingers' closing axis: centred
+        assert 0.01 < bottom[2] < 0.06  # along the tool axis: where the fingers closed
+
+
 def test_ik_missed_from_a_twisted_wrist_is_solved_again_from_the_stow_pose(world):
     twisted = [-0.135, 1.012, -2.023, -0.225, -0.053, 0.22]  # wrist near its singularity, as after a put_down lift
     target, yaw = (1.109, -0.122, 0.706), -0.124  # near the edge of the reach
