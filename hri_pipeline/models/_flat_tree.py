@@ -14,6 +14,7 @@ from functools import cached_property
 import numpy as np
 
 _CHUNK_ROWS = 1 << 16  # rows per traversal chunk (keeps the working set in cache)
+_CACHED = ("_traversal_arrays", "max_depth")  # computed on first use, never pickled
 
 
 @dataclass(frozen=True, eq=False)
@@ -30,6 +31,11 @@ class FlatTree:
     node_intercept: np.ndarray  # (n_nodes,)
     coef: np.ndarray  # (n_nodes, n_features) prediction model (used at leaves)
     intercept: np.ndarray  # (n_nodes,)
+
+    def __getstate__(self) -> dict:
+        """Pickle the arrays only, not the traversal caches (models stay loadable by code
+        that has no such caches)."""
+        return {k: v for k, v in self.__dict__.items() if k not in _CACHED}
 
     @property
     def n_nodes(self) -> int:

@@ -209,3 +209,16 @@ def test_fit_time_2000_rows_8_features() -> None:
     start = time.perf_counter()
     M5ModelTree().fit(X, y)
     assert time.perf_counter() - start < 2.0  # ~0.3 s measured; loose for a busy machine
+
+
+def test_pickled_tree_keeps_predictions_but_not_its_traversal_cache():
+    import pickle
+
+    rng = np.random.default_rng(0)
+    X = rng.uniform(-1, 1, size=(200, 2))
+    model = M5ModelTree().fit(X, np.where(X[:, 0] > 0, 2 * X[:, 1], -X[:, 1]))
+    before = model.predict(X)  # fills the cache
+    assert "_traversal_arrays" in vars(model.tree_)
+    state = model.tree_.__getstate__()
+    assert "_traversal_arrays" not in state and "max_depth" not in state
+    np.testing.assert_array_equal(pickle.loads(pickle.dumps(model)).predict(X), before)
