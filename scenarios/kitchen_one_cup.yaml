@@ -1,7 +1,8 @@
 # Kitchen scenario 1 (paper Sec. IV-A, Table III): the B21 brings a cup from one table to another.
 # Plan: goto_pose -> pick_up -> goto_pose -> put_down. Free: where the base stands at each
-# table and its heading (pddl/kitchen/bindings.yaml). Greedy: each step optimised alone;
-# refined: the current and next step. Stand poses the reachability model rejects are INVALID.
+# table and its heading (pddl/kitchen/bindings.yaml). Greedy: each step optimised alone (its
+# stand pose still accepted by every later arm step there); refined: the whole remaining chain
+# (refined_mode: chain). Stand poses the arm skills' failure models reject are INVALID.
 name: kitchen_one_cup
 kind: refinement
 stages: [plan, train, evaluate]
@@ -49,10 +50,12 @@ failure_models:                # each arm skill's own failure model (unreachable
   pick_up: pick_up             # guards where the base may stand
   put_down: put_down
 min_success_probability: 0.9   # stand only where the failure model is sure ...
-failure_margins:               # ... also with the base off by goto_pose's goal tolerance
-  x: 0.1
-  y: 0.1
-  phi: 0.15
+failure_margins:               # ... also with the base off by goto_pose's goal tolerance (0.1 m,
+  x: 0.17                      # 0.15 rad) in any direction plus ~1-2 cm of where the hand holds
+  y: 0.17                      # the cup: a shift of 0.17 along x or y moves the base >= 0.12 m
+  phi: 0.15                    # towards or away from any cup
+optimizer_settings:            # per optimizer (by name): stop once the summed predicted duration
+  genetic: {tol: 0.01}         # improves by < 10 ms over `patience` generations
 figures:
   n_trajectories: 3
 paper: "Kitchen (Sc. 1): n=100, t_g 46.5 s, t_s 41.5 s, 10.0 %, p=0.00"

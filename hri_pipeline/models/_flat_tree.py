@@ -9,10 +9,12 @@ Traversal is vectorised: all rows advance one level per step, leaves point to th
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
 _CHUNK_ROWS = 1 << 16  # rows per traversal chunk (keeps the working set in cache)
+_CACHED = ("_traversal_arrays", "max_depth")  # computed on first use, never pickled
 
 
 @dataclass(frozen=True, eq=False)
@@ -29,6 +31,11 @@ class FlatTree:
     node_intercept: np.ndarray  # (n_nodes,)
     coef: np.ndarray  # (n_nodes, n_features) prediction model (used at leaves)
     intercept: np.ndarray  # (n_nodes,)
+
+    def __getstate__(self) -> dict:
+        """Pickle the arrays only, not the traversal caches (models stay loadable by code
+        that has no such caches)."""
+        return {k: v for k, v in self.__dict__.items() if k not in _CACHED}
 
     @property
     def n_nodes(self) -> int:
@@ -49,7 +56,7 @@ class FlatTree:
             depth[i] = depth[self.parent[i]] + 1
         return depth
 
-    @property
+    @cached_property
     def max_depth(self) -> int:
         return int(self.depths().max())
 
@@ -62,8 +69,10 @@ class FlatTree:
             node = up
         return steps[::-1]
 
+    @cached_property
     def _traversal_arrays(self) -> tuple[np.ndarray, ...]:
-        """Arrays in which leaves send every row to themselves (threshold +inf, own id)."""
+        """Arrays in which leaves send every row to themselves (threshold +inf, own id);
+        computed once (the tree is immutable), as is ``max_depth``."""
         leaf = self.is_leaf
         own = np.arange(self.n_nodes, dtype=np.intp)
         feature = np.where(leaf, 0, self.feature).astype(np.intp)
@@ -76,7 +85,7 @@ class FlatTree:
         """Leaf id reached by each row of ``X`` (shape (n, n_features))."""
         X = np.ascontiguousarray(X, dtype=np.float64)
         out = np.empty(X.shape[0], dtype=np.intp)
-        arrays = self._traversal_arrays()
+        arrays = self._traversal_arrays
         depth = self.max_depth
         for start in range(0, X.shape[0], _CHUNK_ROWS):
             out[start : start + _CHUNK_ROWS] = _descend(X[start : start + _CHUNK_ROWS], arrays, depth)
@@ -86,7 +95,7 @@ class FlatTree:
         """Tree traversal plus one dot product with the reached leaf's model."""
         X = np.ascontiguousarray(X, dtype=np.float64)
         out = np.empty(X.shape[0], dtype=np.float64)
-        arrays = self._traversal_arrays()
+        arrays = self._traversal_arrays
         depth = self.max_depth
         for start in range(0, X.shape[0], _CHUNK_ROWS):
             rows = X[start : start + _CHUNK_ROWS]

@@ -48,8 +48,8 @@ class SuccessPredictor:
 
     def _at(self, columns: Mapping[str, np.ndarray]) -> np.ndarray:
         X = self.features.transform(columns)
-        if isinstance(self.model, DecisionTreeClassifier) and self.model.n_outputs_ == 1:
-            return self._tree_verdict(X)
+        if isinstance(self.model, DecisionTreeClassifier) and self.model.n_outputs_ == 1 and np.isfinite(X).all():
+            return self._tree_verdict(X)  # (non-finite rows go through scikit-learn's checks)
         if self.laplace:
             raise TypeError(f"laplace success estimates need a decision tree, not {type(self.model).__name__}")
         if self.min_probability <= 0.5 or not hasattr(self.model, "predict_proba"):

@@ -8,10 +8,13 @@ and approaches it along the tool axis, which points from the arm column towards 
 and a fixed pitch below the horizontal (the world's ``tool_pitch_rad``):
 
 * ``ArmController.move_tool``: inverse kinematics (joint limits; a solution that misses the
-  pose by more than a tolerance is ``unreachable``), then ``move_joints``: a synchronised
-  time-optimal joint profile under the arm's speed/acceleration limits
-  (``joint_trajectory.plan_synchronised``) fed to the joint servos at the physics rate, until
-  the measured joints have settled at the goal. Touching a table is a ``collision``.
+  pose by more than a tolerance, seeded from the current joints and again from the stow
+  pose, is ``unreachable``), then ``move_joints``: a synchronised
+  time-optimal joint profile under the arm's speed limits and the world's acceleration limits
+  for that motion (lower with the arm stretched out: ``KitchenWorld.arm_acceleration_limits``;
+  ``joint_trajectory.plan_synchronised``) fed to the joint servos at the physics rate, until
+  the measured joints have settled at the goal (the set-point integrates the remaining error
+  once the profile has ended). Touching a table is a ``collision``.
 * ``reach``: stow pose -> pre-grasp (``approach_m`` above the grasp point). Table I's
   "B21 reach".
 * ``pick_up``: reach, descend, grasp (the world's fixed-constraint gripper closes if the tool
@@ -30,6 +33,7 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
+from hri_pipeline.sim.b21 import IKSolution
 from hri_pipeline.sim.kitchen import KitchenWorld
 from hri_pipeline.skills.base import (
     FAILURE_COLLISION,
@@ -51,13 +55,15 @@ FAILURE_MISPLACED = "misplaced"
 
 @dataclass(frozen=True)
 class ArmTolerances:
-    """When a joint motion has arrived, and how exact an IK solution must be."""
+    """When a joint motion has arrived, and how exact an IK solution must be;
+    ``settle_gain_per_s``: integral gain on the joint error while settling (0: none)."""
 
     joint_position_rad: float = 0.01
     joint_velocity_radps: float = 0.05
     ik_position_m: float = 0.005
     ik_orientation_rad: float = 0.03
     settle_timeout_s: float = 2.0
+    settle_gain_per_s: float = 2.0
 
 
 class ArmController:
@@ -69,13 +75,17 @@ class ArmController:
     def move_joints(
         self, world: KitchenWorld, q_goal: Sequence[float], rng: np.random.Generator
     ) -> str | None:
-        """Servo from the measured joints to ``q_goal`` (at rest); return a failure or None."""
+        """Servo from the measured joints to ``q_goal`` (at rest); return a failure or None.
+
+        After the profile has ended the set-point integrates the measured error
+        (``settle_gain_per_s``), so a joint that sags under gravity (finite servo stiffness,
+        most with the arm stretched out) still settles within the tolerance."""
         tol = self.tolerances
         q0, _ = world.measure_arm(rng)
         goal = np.asarray(q_goal, dtype=float)
         plan = plan_synchronised(
             np.asarray(q0), np.zeros(6), goal, np.zeros(6),
-            world.arm_qdot_max_radps, world.arm_qddot_max_radps2,
+            world.arm_qdot_max_radps, world.arm_acceleration_limits(q0, goal),
         )
         n_sub, dt = world.substeps_per_control, world.dt_physics_s
         n_ticks = int(math.ceil((plan.duration_s + tol.settle_timeout_s) / world.dt_control_s))
@@ -84,9 +94,11 @@ class ArmController:
         qd_ref[t >= plan.duration_s] = 0.0
         q_rows, qd_rows = q_ref.tolist(), qd_ref.tolist()
         goal_list = goal.tolist()
+        bias = np.zeros(6)
         for k in range(n_ticks):
             rows = slice(k * n_sub, (k + 1) * n_sub)
-            if world.step_arm(q_rows[rows], qd_rows[rows], rng):
+            targets = q_rows[rows] if not bias.any() else (q_ref[rows] + bias).tolist()
+            if world.step_arm(targets, qd_rows[rows], rng):
                 return FAILURE_COLLISION
             if (k + 1) * n_sub * dt < plan.duration_s:
                 continue
@@ -96,6 +108,7 @@ class ArmController:
                 for a, b, v in zip(q, goal_list, qd)
             ):
                 return None
+            bias += tol.settle_gain_per_s * world.dt_control_s * (goal - np.asarray(q))
         return FAILURE_TIMEOUT
 
     def move_tool(
@@ -107,13 +120,20 @@ class ArmController:
     ) -> str | None:
         """IK for the tool at a base-frame point, pointing at heading ``yaw_base_rad`` (and the
         world's tool pitch), then ``move_joints``; ``unreachable`` if the IK misses by more
-        than the tolerance."""
+        than the tolerance, also when solved again from the stow pose (seeded from the current
+        joints, a wrist close to its singularity can drift into a twisted, less extended
+        solution)."""
         q_now, _ = world.arm_joint_state()
         solution = world.solve_ik(tool_base_m, yaw_base_rad, q_now)
-        tol = self.tolerances
-        if solution.position_error_m > tol.ik_position_m or solution.orientation_error_rad > tol.ik_orientation_rad:
+        if not self._within(solution):
+            solution = world.solve_ik(tool_base_m, yaw_base_rad, world.rest_q_rad)
+        if not self._within(solution):
             return FAILURE_UNREACHABLE
         return self.move_joints(world, solution.q_rad, rng)
+
+    def _within(self, solution: IKSolution) -> bool:
+        tol = self.tolerances
+        return solution.position_error_m <= tol.ik_position_m and solution.orientation_error_rad <= tol.ik_orientation_rad
 
     def hold(self, world: KitchenWorld, duration_s: float, rng: np.random.Generator) -> str | None:
         """Keep the arm where it is for ``duration_s``."""

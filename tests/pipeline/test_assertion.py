@@ -123,24 +123,6 @@ def test_laplace_estimate_distrusts_small_pure_leaves():
     assert laplace(points).tolist() == [False, True, False]  # 4/5 < 0.9 <= 41/42
 
 
-def test_tree_fast_path_agrees_with_scikit_learn():
-    from sklearn.tree import DecisionTreeClassifier
-
-    from hri_pipeline.features import RawFeatures
-    from hri_pipeline.pipeline.failure_models import SuccessPredictor
-
-    rng = np.random.default_rng(0)
-    X = rng.uniform(-1, 1, (400, 2))
-    y = (X[:, 0] + 0.3 * rng.normal(size=400)) > 0
-    model = DecisionTreeClassifier(min_samples_leaf=5, max_depth=5, random_state=0).fit(X, y)
-    points = {"a": rng.uniform(-1, 1, 300), "b": rng.uniform(-1, 1, 300)}
-    Xp = np.column_stack([points["a"], points["b"]])
-    for threshold in (0.5, 0.8):
-        fast = SuccessPredictor(model, RawFeatures(["a", "b"]), threshold)(points)
-        slow = model.predict(Xp) if threshold == 0.5 else model.predict_proba(Xp)[:, 1] >= threshold
-        assert fast.tolist() == np.asarray(slow, dtype=bool).tolist()
-
-
 def test_aligned_subgoal_parameter_is_the_failing_steps_not_free():
     spec = SubgoalSpec("goto_pose", SPEC.goal_parameters, SPEC.start_parameters,
                        {k: v for k, v in SPEC.ranges.items() if k != "phi"}, aligned={"phi": "phi_g"})
@@ -150,3 +132,25 @@ def test_aligned_subgoal_parameter_is_the_failing_steps_not_free():
     assert leg.bound["phi_g"] == 0.0 and app.bound["phi"] == 0.0  # arrive facing the approach heading
     with pytest.raises(KeyError, match="aligned"):
         SubgoalSpec("goto_pose", ("x_g",), ("x",), {"x": (0, 1)}, aligned={"phi": "phi_g"})
+
+
+@pytest.mark.parametrize("learner", ["tree", "forest"])
+@pytest.mark.parametrize("threshold", [0.5, 0.8])
+def test_success_probability_threshold_matches_scikit_learn(learner, threshold):
+    from sklearn.ensemble import RandomForestClassifier
+    from sklearn.tree import DecisionTreeClassifier
+
+    from hri_pipeline.features import RawFeatures
+    from hri_pipeline.pipeline.failure_models import SuccessPredictor
+
+    rng = np.random.default_rng(0)
+    X = rng.uniform(-2, 2, size=(400, 2))
+    y = (X[:, 0] + 0.3 * rng.standard_normal(400)) < 0.0  # noisy border: leaves of mixed purity
+    model = (DecisionTreeClassifier(min_samples_leaf=20, random_state=0) if learner == "tree"
+             else RandomForestClassifier(n_estimators=5, random_state=0)).fit(X, y)
+    points = {"a": rng.uniform(-2, 2, 300), "b": rng.uniform(-2, 2, 300)}
+    sure = SuccessPredictor(model, RawFeatures(["a", "b"]), min_probability=threshold)(points)
+    Xp = np.column_stack([points["a"], points["b"]])
+    expected = model.predict(Xp) if threshold == 0.5 else model.predict_proba(Xp)[:, 1] >= threshold
+    np.testing.assert_array_equal(sure, np.asarray(expected, dtype=bool))
+    assert 0 < sure.sum() < len(sure)

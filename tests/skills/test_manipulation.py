@@ -11,7 +11,7 @@ import pytest
 from hri_pipeline.sim.kitchen import KitchenWorld
 from hri_pipeline.skills.base import FAILURE_UNREACHABLE, Skill
 from hri_pipeline.skills.goto_pose import GotoPose
-from hri_pipeline.skills.manipulation import FAILURE_NOT_HOLDING, PickUp, PutDown, Reach
+from hri_pipeline.skills.manipulation import FAILURE_NOT_HOLDING, ArmController, ArmTolerances, PickUp, PutDown, Reach
 
 
 @pytest.fixture(scope="module")
@@ -46,6 +46,52 @@ def test_reach_arrives_at_reachable_pregrasp_poses(world):
         assert 0.05 < np.linalg.norm(tool - grasp) < 0.15  # pre-grasp: approach_m before it
     assert 1.0 < min(durations) and max(durations) < 5.0
     assert max(durations) - min(durations) > 0.3  # depends on where the cup is
+
+
+@pytest.mark.parametrize("skill_type", [PickUp, PutDown])
+def test_stretched_out_arm_settles_and_takes_longer(skill_type):
+    """At the edge of the reach the joints sag under gravity: the settle integral still brings
+    them within tolerance (without it, half of these episodes time out)."""
+    with KitchenWorld(arm_rated_tool_m=(0.8, 0.0, 0.7)) as w:
+        far, near = [], []
+        for seed in range(4):
+            for y, out in ((-1.16, far), (-0.7, near)):
+                p = params(w, 0.0, y, 0.5 * math.pi, 0.0, 0.0)
+                skill = skill_type()
+                skill.reset_to(w, p)
+                outcome = skill.execute(w, p, np.random.default_rng(seed))
+                assert outcome.success, (y, seed, outcome)
+                out.append(outcome.duration_s)
+        assert min(far) > max(near) + 3.0  # torque-limited base and shoulder: slow far out
+        timeouts = 0
+        for seed in range(4):
+            p = params(w, 0.0, -1.16, 0.5 * math.pi, 0.0, 0.0)
+            skill = skill_type(tolerances=ArmTolerances(settle_gain_per_s=0.0))
+            skill.reset_to(w, p)
+            timeouts += skill.execute(w, p, np.random.default_rng(seed)).failure == "timeout"
+        assert timeouts > 0
+
+
+def test_gripper_centres_the_cup_between_its_fingers(world):
+    p = params(world, *REACHABLE[1])
+    for seed in range(3):  # base sensing noise: the tool arrives a few mm off the cup axis
+        PickUp().reset_to(world, p)
+        assert PickUp().execute(world, p, np.random.default_rng(seed)).success
+        bottom = world.held_cup_bottom_in_tool()
+        assert abs(bottom[1]) < 1e-3  # along the fingers' closing axis: centred
+        assert 0.01 < bottom[2] < 0.06  # along the tool axis: where the fingers closed
+
+
+def test_ik_missed_from_a_twisted_wrist_is_solved_again_from_the_stow_pose(world):
+    twisted = [-0.135, 1.012, -2.023, -0.225, -0.053, 0.22]  # wrist near its singularity, as after a put_down lift
+    target, yaw = (1.109, -0.122, 0.706), -0.124  # near the edge of the reach
+    world.reset_episode()
+    world.prepare_goto_pose()
+    world.set_robot_state(0.0, 0.0, 0.0)
+    world.set_arm(twisted)
+    assert world.solve_ik(target, yaw, twisted).position_error_m > ArmTolerances().ik_position_m
+    assert ArmController().move_tool(world, target, yaw, np.random.default_rng(0)) is None
+    assert np.linalg.norm(world.tool_position() - np.asarray(target)) < 0.01
 
 
 @pytest.mark.parametrize("obj", [(0.0, 1.5), (1.5, -0.8), (0.0, -0.45)])
