@@ -32,6 +32,8 @@ belief_sampler:                # random robot, ball and dribble target per episo
   target.y: {low: -2.2, high: 2.2}
   target.phi: {low: -3.14159, high: 3.14159}
   target.v: {value: 0.0}
+optimizer_settings:            # per optimizer (by name): stop once the summed predicted duration
+  genetic: {tol: 0.01}         # improves by < 10 ms over `patience` generations
 baseline_mode: greedy
 refined_mode: refined
 models:                        # approach_ball is goto_pose towards the pose behind the ball
