@@ -73,3 +73,37 @@ def test_b21_reach_model_trains_end_to_end(tmp_path, tracking_overrides, capsys)
     assert main(compose_config(overrides)) == 0
     row = [line for line in capsys.readouterr().out.splitlines() if line.strip().startswith("b21")][0]
     assert row.split()[1:3] == ["reach", "12"]
+
+
+def test_ball_approach_with_assertion_runs_end_to_end(tmp_path, tracking_overrides, capsys):
+    """Both failure models and goto_pose's duration model train small; asserted approaches
+    run a goto_pose_near_ball leg to the refined subgoal first."""
+    overrides = tracking_overrides + [
+        "robot=pioneer",
+        "scenario=soccer_ball_approach",
+        "scenario.n_episodes=8",
+        "robot.actions.approach_ball.n_train=60",
+        "robot.actions.approach_ball.n_test=20",
+        "robot.actions.goto_pose_near_ball.n_train=40",
+        "robot.actions.goto_pose_near_ball.n_test=20",
+        "robot.actions.goto_pose.n_train=30",
+        "collection.chunk_size=20",
+        "workers=1",
+    ]
+    assert main(compose_config(overrides)) == 0
+    out = capsys.readouterr().out
+    assert "failure model of approach_ball" in out and "failure model of goto_pose_near_ball" in out
+    assert "Subgoal assertion" in out
+    client = mlflow.MlflowClient(f"sqlite:///{tmp_path / 'mlflow.db'}")
+    run = client.search_runs([client.get_experiment_by_name("hri_pipeline").experiment_id],
+                             filter_string="tags.scenario = 'soccer_ball_approach'")[0]
+    table = pd.read_csv(client.download_artifacts(run.info.run_id, "tables/approaches.csv", str(tmp_path / "a")))
+    assert sorted(table["mode"].unique()) == ["with_assertion", "without_assertion"]
+    assert len(table) == 16
+    asserted = table[(table["mode"] == "with_assertion") & table["asserted"]]
+    plain = table[(table["mode"] == "with_assertion") & ~table["asserted"]]
+    assert (plain["n_steps"] == 1).all()
+    assert len(asserted) >= 2  # seed 0: 3 of the 8 starts are predicted to fail
+    # the leg to the subgoal ran first; the subgoal faces the approach heading (not free)
+    assert asserted["step0_goto_pose_near_ball_observed_s"].notna().all()
+    assert "free.subgoal0.x" in table.columns and "free.subgoal0.phi" not in table.columns
