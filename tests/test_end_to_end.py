@@ -107,3 +107,32 @@ def test_ball_approach_with_assertion_runs_end_to_end(tmp_path, tracking_overrid
     # the leg to the subgoal ran first; the subgoal faces the approach heading (not free)
     assert asserted["step0_goto_pose_near_ball_observed_s"].notna().all()
     assert "free.subgoal0.x" in table.columns and "free.subgoal0.phi" not in table.columns
+
+
+def test_soccer_refinement_runs_end_to_end(tmp_path, tracking_overrides, capsys):
+    """Plan, train small models, execute greedy and refined on the same episodes, log Table III."""
+    overrides = tracking_overrides + [
+        "robot=pioneer",
+        "scenario=soccer_approach_dribble",
+        "scenario.n_episodes=4",
+        "scenario.oracle.n_episodes=0",
+        "scenario.figures.n_trajectories=1",
+        "robot.actions.goto_pose.n_train=30",
+        "robot.actions.dribble_ball.n_train=30",
+        "robot.actions.approach_ball.n_train=60",
+        "robot.actions.approach_ball.n_test=20",
+        "collection.chunk_size=20",
+        "workers=1",
+    ]
+    assert main(compose_config(overrides)) == 0
+    out = capsys.readouterr().out
+    assert "Causal links" in out and "Table III (soccer_approach_dribble" in out
+    client = mlflow.MlflowClient(f"sqlite:///{tmp_path / 'mlflow.db'}")
+    run = client.search_runs([client.get_experiment_by_name("hri_pipeline").experiment_id],
+                             filter_string="tags.scenario = 'soccer_approach_dribble'")[0]
+    table = pd.read_csv(client.download_artifacts(run.info.run_id, "tables/episodes.csv", str(tmp_path / "e")))
+    assert sorted(table["mode"].unique()) == ["greedy", "refined"] and len(table) == 8
+    assert table["free.pos2.phi"].between(-3.15, 3.15).all()
+    metrics = run.data.metrics
+    assert {"eval/improvement", "eval/p_value", "eval/refine_wall_median_s"} <= set(metrics)
+    assert metrics["eval/n_paired"] <= 4 and 0 < metrics["eval/refine_wall_median_s"]
