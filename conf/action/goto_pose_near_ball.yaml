@@ -11,7 +11,7 @@ failure_model: true     # a classifier of success is learned for it ...
 duration_model: false   # ... its duration is goto_pose's (the same controller)
 skill:
   _target_: hri_pipeline.skills.approach_ball.GotoPoseNearBall
-n_train: 1000
+n_train: 3000          # held-out accuracy 88.4 % with 1000, 90.6 % with 3000 (a ball near the path is a fine-grained concept)
 n_test: 1000
 features:
   obstacle: [ball_x, ball_y]
