@@ -11,6 +11,7 @@ import pandas as pd
 from hydra.utils import instantiate
 from sklearn.base import clone
 from sklearn.tree import DecisionTreeClassifier
+from sklearn.utils import check_array
 
 from hri_pipeline.models import rules_text
 from hri_pipeline.pipeline import failure_plots
@@ -48,27 +49,27 @@ class SuccessPredictor:
 
     def _at(self, columns: Mapping[str, np.ndarray]) -> np.ndarray:
         X = self.features.transform(columns)
-        if isinstance(self.model, DecisionTreeClassifier) and self.model.n_outputs_ == 1 and np.isfinite(X).all():
-            return self._tree_verdict(X)  # (non-finite rows go through scikit-learn's checks)
-        if self.laplace:
+        is_tree = isinstance(self.model, DecisionTreeClassifier) and self.model.n_outputs_ == 1
+        if self.laplace and not is_tree:
             raise TypeError(f"laplace success estimates need a decision tree, not {type(self.model).__name__}")
+        classes = list(self.model.classes_)
+        if True not in classes:
+            return np.zeros(len(X), dtype=bool)
+        if is_tree:
+            if not np.isfinite(X).all():  # as scikit-learn's trees: infinity raises, NaN is routed
+                check_array(X, ensure_all_finite="allow-nan")
+            return self._tree_verdict(X, classes.index(True))
         if self.min_probability <= 0.5 or not hasattr(self.model, "predict_proba"):
             return np.asarray(self.model.predict(X)).astype(bool)
-        classes = list(self.model.classes_)
-        if True not in classes:
-            return np.zeros(len(X), dtype=bool)
         return self.model.predict_proba(X)[:, classes.index(True)] >= self.min_probability
 
-    def _tree_verdict(self, X: np.ndarray) -> np.ndarray:
+    def _tree_verdict(self, X: np.ndarray, success_column: int) -> np.ndarray:
         """The tree's leaf statistics read directly (the optimiser's hot path: scikit-learn's
         input validation would cost more than the lookup); same thresholds as ``predict``."""
-        classes = list(self.model.classes_)
-        if True not in classes:
-            return np.zeros(len(X), dtype=bool)
         tree = self.model.tree_
         leaves = tree.apply(np.ascontiguousarray(X, dtype=np.float32))
         weights = tree.value[leaves, 0, :]
-        share = weights[:, classes.index(True)] / weights.sum(axis=1)
+        share = weights[:, success_column] / weights.sum(axis=1)
         if self.laplace:
             n = tree.n_node_samples[leaves]
             share = (share * n + 1.0) / (n + 2.0)

@@ -177,11 +177,9 @@ class KitchenWorld(SimWorld):
         seed = (0.0, -0.5, -0.5, 0.0, -0.5, 0.0)  # elbow up, tool forward
         self.kinematics = B21Kinematics(self.geometry)
         self.tool_pitch_rad = float(tool_pitch_rad)
-        stow = self.solve_ik(stow_tool_m, 0.0, seed)
-        if stow.position_error_m > 1e-3 or stow.orientation_error_rad > 1e-2:
-            raise ValueError(f"stow_tool_m {tuple(stow_tool_m)} is out of the arm's reach")
-        self.rest_q_rad = stow.q_rad
-        self.rated_inertia = None if arm_rated_tool_m is None else self._rated_inertia(arm_rated_tool_m)
+        self.rest_q_rad = self._configured_pose("stow_tool_m", stow_tool_m, seed)
+        self.rated_inertia = None if arm_rated_tool_m is None else self.kinematics.joint_inertia(
+            self._configured_pose("arm_rated_tool_m", arm_rated_tool_m, self.rest_q_rad))
         self.q_min_rad, self.q_max_rad = self.kinematics.q_min_rad, self.kinematics.q_max_rad
 
         self._constraint_id: int | None = None
@@ -389,11 +387,13 @@ class KitchenWorld(SimWorld):
             self.step_physics()
         return self.robot_touches_table()
 
-    def _rated_inertia(self, tool_m: Sequence[float]) -> np.ndarray:
-        rated = self.solve_ik(tool_m, 0.0, self.rest_q_rad)
-        if rated.position_error_m > 1e-3 or rated.orientation_error_rad > 1e-2:
-            raise ValueError(f"arm_rated_tool_m {tuple(tool_m)} is out of the arm's reach")
-        return self.kinematics.joint_inertia(rated.q_rad)
+    def _configured_pose(self, field: str, tool_m: Sequence[float], seed_q_rad: Sequence[float]) -> tuple[float, ...]:
+        """Joints of a configured tool point (pointing forward); an unreachable one is an error
+        naming the config ``field``."""
+        solution = self.solve_ik(tool_m, 0.0, seed_q_rad)
+        if solution.position_error_m > 1e-3 or solution.orientation_error_rad > 1e-2:
+            raise ValueError(f"{field} {tuple(tool_m)} is out of the arm's reach")
+        return solution.q_rad
 
     def arm_acceleration_limits(self, q_from: Sequence[float], q_to: Sequence[float]) -> np.ndarray:
         """Per-joint acceleration limits (rad/s^2) of a motion from ``q_from`` to ``q_to``: the

@@ -86,7 +86,7 @@ def _sample_word(start: State, word: str, lengths: tuple[float, float, float], r
     x, y, phi = start[0], start[1], start[2]
     rows = [(x, y, phi, 0.0)]
     for kind, length in zip(word, lengths):
-        seg = length * radius if kind != "S" else length * radius
+        seg = length * radius
         if seg <= 1e-9:
             continue
         n = max(1, int(math.ceil(seg / step)))
@@ -126,8 +126,9 @@ def dubins_path(start: State, goal: State, radius: float, step: float = 0.02) ->
 
 
 class PathDribbleController:
-    """Plans a Dubins path with a speed profile once per episode and tracks it; goto_pose's
-    polar controller (same limits) does the final alignment if tracking ends off the goal."""
+    """Plans once per episode (turn-drive-turn, or with ``arcs`` also Dubins paths, each with
+    a speed profile) and tracks the path; goto_pose's polar controller (same limits) does the
+    final alignment if tracking ends off the goal."""
 
     def __init__(
         self,
@@ -160,7 +161,6 @@ class PathDribbleController:
         self.reset()
 
     def reset(self, v_mps: float = 0.0) -> None:
-        self._v0 = v_mps
         self._v_cmd = v_mps
         self._path: np.ndarray | None = None
         self._index = 0
