@@ -16,8 +16,8 @@ subgoal:
   context: {ball_x: x_g, ball_y: y_g}   # the ball it must not push: the approach's ball
   aligned: {phi: phi_g}        # the subgoal faces the way the approach must arrive: no U-turn next to the ball
   failure_model: goto_pose_near_ball    # subgoals whose leg is predicted to touch the ball are INVALID
-  min_success_probability: 0.9
-  failure_margins: {ball_x: 0.25, ball_y: 0.25}   # ... also with the ball 25 cm off: keeps the leg clear of it
+  min_success_probability: 0.9   # the leg's random forest must be that sure (held out: 99.8 % of the legs it
+  laplace: false               # accepts at 0.9 succeed, so no ball margins); its averaged leaf shares need no Laplace
   ranges:                      # where the subgoal may lie (field, m; m/s)
     x: [-4.5, 4.5]
     y: [-2.5, 2.5]

@@ -4,6 +4,7 @@
 # soccer_ball_approach) must not push the ball it is about to approach.
 defaults:
   - /features@features: goal_frame
+  - /classifier@classifier: random_forest   # its own classifier: the run's `classifier` is the approach's tree
   - _self_
 
 name: goto_pose_near_ball
@@ -16,6 +17,7 @@ n_test: 1000
 features:
   obstacle: [ball_x, ball_y]
   via_m: [0.8, 1.2]     # goto_pose's pre-goal distances (robot.actions.goto_pose.skill)
+  start_frame: true     # the ball as seen from the start: a start right next to it
 plot:
   regions:              # predicted Fail/Success by start position; goal 1.5 m along +x, ball at the origin
     vary: [x, y]

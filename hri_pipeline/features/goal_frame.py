@@ -18,6 +18,12 @@ goal) and off it (``obs_off``, unsigned). ``via_m`` adds, per distance d, ``obs_
 the obstacle's distance from the polyline start -> the point d behind the goal -> goal, the way
 a pose controller that lines up behind the goal drives. Whether the drive touches the obstacle
 is mostly "near that path", which these columns make a few splits.
+
+``start_frame=True`` (with an obstacle) adds the obstacle as the robot sees it at the start:
+``obs_fwd_start`` ahead and ``obs_side_start`` to the side (mirrored with the start), and
+``goal_bearing_start``, the goal's bearing from the start heading. A start right next to the
+obstacle is touching it or not by how the robot first moves: forwards at its start speed and
+turning towards the goal, which the goal-frame columns express only in combination.
 """
 
 from __future__ import annotations
@@ -42,6 +48,7 @@ class GoalFrameFeatures:
         target_distance: bool = False,
         obstacle: Sequence[str] | None = None,
         via_m: Sequence[float] = (),
+        start_frame: bool = False,
     ) -> None:
         if len(start) != 4 or len(goal) != 4:
             raise ValueError("start and goal must each name (x, y, phi, v) parameters")
@@ -54,6 +61,9 @@ class GoalFrameFeatures:
         self.via_m = tuple(float(d) for d in via_m)
         if self.via_m and not self.obstacle:
             raise ValueError("via_m needs an obstacle")
+        if start_frame and not self.obstacle:
+            raise ValueError("start_frame needs an obstacle")
+        self.start_frame = start_frame
         self.required_parameters = self.start + self.goal + self.obstacle
         self.target_distance = target_distance
         self.names = (
@@ -61,6 +71,7 @@ class GoalFrameFeatures:
             + (("dist_target",) if target_distance else ())
             + (OBSTACLE_FEATURES if self.obstacle else ())
             + tuple(f"obs_clear_{d:g}" for d in self.via_m)
+            + (START_FRAME_FEATURES if start_frame else ())
         )
 
     def transform(self, columns: Columns) -> np.ndarray:
@@ -81,10 +92,13 @@ class GoalFrameFeatures:
             for d in self.via_m:
                 via = (gx - d * c, gy - d * s)
                 columns_out.append(np.minimum(_segment_distance((ox, oy), (x, y), via), _segment_distance((ox, oy), via, (gx, gy))))
+            if self.start_frame:
+                columns_out += _start_frame_columns((x, y, phi), (gx, gy), (ox, oy), sign)
         return np.column_stack(columns_out)
 
 
 OBSTACLE_FEATURES = ("obs_x_rel", "obs_y_rel", "obs_dist_start", "obs_dist_goal", "obs_along", "obs_off")
+START_FRAME_FEATURES = ("obs_fwd_start", "obs_side_start", "goal_bearing_start")
 
 
 def _obstacle_columns(start, goal, obstacle, goal_axes, sign) -> list[np.ndarray]:
@@ -96,6 +110,15 @@ def _obstacle_columns(start, goal, obstacle, goal_axes, sign) -> list[np.ndarray
     along = ((ox - x) * ux + (oy - y) * uy) / length
     off = np.abs(-(ox - x) * uy + (oy - y) * ux)
     return [c * dx + s * dy, (-s * dx + c * dy) * sign, np.hypot(ox - x, oy - y), np.hypot(dx, dy), along, off]
+
+
+def _start_frame_columns(start, goal, obstacle, sign) -> list[np.ndarray]:
+    """The obstacle and the goal's bearing in the robot's frame at the start."""
+    (x, y, phi), (gx, gy), (ox, oy) = start, goal, obstacle
+    c, s = np.cos(phi), np.sin(phi)
+    dx, dy = ox - x, oy - y
+    bearing = wrap_angle(np.arctan2(gy - y, gx - x) - phi)
+    return [c * dx + s * dy, (-s * dx + c * dy) * sign, bearing * sign]
 
 
 def _segment_distance(point, a, b) -> np.ndarray:

@@ -23,6 +23,8 @@ class ActionSpec:
     failure_model: bool = False
     duration_model: bool = True
     test_episodes: int | None = None
+    classifier: Mapping[str, Any] | None = None
+    """The action's own failure classifier (else the run's ``classifier``)."""
 
     @property
     def n_test(self) -> int:

@@ -46,6 +46,7 @@ def action_specs(cfg: DictConfig) -> dict[str, ActionSpec]:
             failure_model=bool(action.get("failure_model", False)),
             duration_model=bool(action.get("duration_model", True)),
             test_episodes=int(action["n_test"]) if action.get("n_test") else None,
+            classifier=action.get("classifier"),
         )
     return specs
 

@@ -111,6 +111,7 @@ def outcomes_table(results: Sequence[tuple[int, str, ChainOutcome]]) -> pd.DataF
                 "failure": next((s.failure for s in outcome.steps if not s.success), ""),
                 "n_steps": len(outcome.steps),
                 "refine_wall_s": float(sum(s.refine_wall_s for s in outcome.steps)),
+                "relaxations": int(sum(s.relaxations for s in outcome.steps)),
                 **{f"step{s.step}_{s.skill}_observed_s": s.observed_s for s in outcome.steps},
                 **{f"step{s.step}_{s.skill}_predicted_s": s.predicted_s for s in outcome.steps},
                 **{f"free.{k}": v for k, v in outcome.free_values.items()},

@@ -27,6 +27,8 @@ class StepRecord:
     failure: str
     refine_wall_s: float
     parameters: Mapping[str, float]
+    relaxations: int = 0
+    """How often the failure models' checks were relaxed to find a valid choice."""
 
 
 @dataclass(frozen=True)
@@ -90,6 +92,7 @@ def execute_plan(
     for k, step in enumerate(plan.steps):
         skill = skills[step.skill]
         observed_start = skill.start_state(world)
+        relaxations = 0
         if mode == "baseline":
             wall = 0.0
             columns = {**plan.parameters_for(values)[k], **observed_start}
@@ -97,11 +100,13 @@ def execute_plan(
         else:
             choice = refine_step(plan, predictors, k, mode, optimizer, optimizer_rng, pinned, observed_start, validity)
             values, wall, predicted = choice.values, choice.wall_time_s, float(choice.predicted_s[0])
+            relaxations = choice.relaxations
         params = {**plan.parameters_for(values)[k], **observed_start}
         outcome = skill.execute(world, params, noise_rng, record_trajectory=record_trajectory)
         pinned.update({name: float(values[j]) for j, name in enumerate(plan.free_names) if name in step.free.values()})
         records.append(
-            StepRecord(k, step.skill, predicted, outcome.duration_s, outcome.success, outcome.failure or "", wall, params)
+            StepRecord(k, step.skill, predicted, outcome.duration_s, outcome.success, outcome.failure or "", wall, params,
+                       relaxations)
         )
         trajectories.append(outcome.trajectory)
         if not outcome.success:

@@ -3,13 +3,14 @@ robot's own executions, tracked and reused like the duration models."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import Any, Mapping
+from dataclasses import dataclass, field, replace
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 import pandas as pd
 from hydra.utils import instantiate
 from sklearn.base import clone
+from sklearn.ensemble import ExtraTreesClassifier, RandomForestClassifier
 from sklearn.tree import DecisionTreeClassifier
 from sklearn.utils import check_array
 
@@ -38,6 +39,15 @@ class SuccessPredictor:
     margins: Mapping[str, float] = field(default_factory=dict)
     laplace: bool = False
 
+    def relaxed(self) -> "SuccessPredictor | None":
+        """The next weaker check, for when no candidate passes this one: first without the
+        margins, then the classifier's plain verdict; None once it is plain."""
+        if self.margins:
+            return replace(self, margins={})
+        if self.min_probability > 0.5 or self.laplace:
+            return replace(self, min_probability=0.5, laplace=False)
+        return None
+
     def __call__(self, columns: Mapping[str, np.ndarray]) -> np.ndarray:
         n = len(next(iter(columns.values())))
         shifts = [(name, sign * float(delta)) for name, delta in self.margins.items() for sign in (-1.0, 1.0)]
@@ -49,33 +59,49 @@ class SuccessPredictor:
 
     def _at(self, columns: Mapping[str, np.ndarray]) -> np.ndarray:
         X = self.features.transform(columns)
-        is_tree = isinstance(self.model, DecisionTreeClassifier) and self.model.n_outputs_ == 1
-        if self.laplace and not is_tree:
-            raise TypeError(f"laplace success estimates need a decision tree, not {type(self.model).__name__}")
+        trees = trees_of(self.model)
+        if self.laplace and trees is None:
+            raise TypeError(f"laplace success estimates need a decision tree or forest, not {type(self.model).__name__}")
         classes = list(self.model.classes_)
         if True not in classes:
             return np.zeros(len(X), dtype=bool)
-        if is_tree:
+        if trees is not None:
             if not np.isfinite(X).all():  # as scikit-learn's trees: infinity raises, NaN is routed
                 check_array(X, ensure_all_finite="allow-nan")
-            return self._tree_verdict(X, classes.index(True))
+            return self._leaf_verdict(X, trees, classes.index(True))
         if self.min_probability <= 0.5 or not hasattr(self.model, "predict_proba"):
             return np.asarray(self.model.predict(X)).astype(bool)
         return self.model.predict_proba(X)[:, classes.index(True)] >= self.min_probability
 
-    def _tree_verdict(self, X: np.ndarray, success_column: int) -> np.ndarray:
-        """The tree's leaf statistics read directly (the optimiser's hot path: scikit-learn's
-        input validation would cost more than the lookup); same thresholds as ``predict``."""
-        tree = self.model.tree_
-        leaves = tree.apply(np.ascontiguousarray(X, dtype=np.float32))
-        weights = tree.value[leaves, 0, :]
-        share = weights[:, success_column] / weights.sum(axis=1)
-        if self.laplace:
-            n = tree.n_node_samples[leaves]
-            share = (share * n + 1.0) / (n + 2.0)
+    def _leaf_verdict(self, X: np.ndarray, trees: Sequence[DecisionTreeClassifier], success_column: int) -> np.ndarray:
+        """The trees' leaf statistics read directly (the optimiser's hot path: scikit-learn's
+        input validation would cost more than the lookup); a forest averages its trees' leaf
+        shares as its ``predict_proba`` does; same thresholds as ``predict``."""
+        X32 = np.ascontiguousarray(X, dtype=np.float32)
+        share = np.zeros(len(X))
+        for estimator in trees:
+            tree = estimator.tree_
+            leaves = tree.apply(X32)
+            weights = tree.value[leaves, 0, :]
+            leaf_share = weights[:, success_column] / weights.sum(axis=1)
+            if self.laplace:
+                n = tree.n_node_samples[leaves]
+                leaf_share = (leaf_share * n + 1.0) / (n + 2.0)
+            share += leaf_share
+        share /= len(trees)
         if self.min_probability <= 0.5 and not self.laplace:
             return share > 0.5  # predict(): the first class (False) wins a tie
         return share >= self.min_probability
+
+
+def trees_of(model: Any) -> Sequence[DecisionTreeClassifier] | None:
+    """The single-output classification trees whose leaves make ``model``'s verdict (a tree,
+    or a random / extra-trees forest), else None."""
+    if isinstance(model, DecisionTreeClassifier) and model.n_outputs_ == 1:
+        return [model]
+    if isinstance(model, (RandomForestClassifier, ExtraTreesClassifier)) and model.n_outputs_ == 1:
+        return model.estimators_
+    return None
 
 
 @dataclass(frozen=True)
@@ -123,8 +149,9 @@ def ensure_failure_model(ctx: RunContext, spec: ActionSpec) -> TrainedClassifier
     """Load the tracked failure model of ``spec`` or collect, train, log and register it."""
     features = instantiate(dict(spec.features), _convert_="all")
     name = registered_name(ctx, spec.name, "failure")
+    classifier = spec.classifier or ctx.classifier
     key = content_key({"dataset": spec.collection.key(), "n_train": spec.n_train, "n_test": spec.n_test,
-                 "features": spec.features, "classifier": ctx.classifier})
+                 "features": spec.features, "classifier": classifier})
     found = ctx.tracker.find_model(name, key)
     if found is not None:
         model, version, metrics = found
@@ -132,10 +159,10 @@ def ensure_failure_model(ctx: RunContext, spec: ActionSpec) -> TrainedClassifier
     require_training_allowed(ctx, name, key)
     with ctx.tracker.run(f"{ctx.robot}.{spec.name} failure model", nested=True, tags={"action": spec.name, "robot": ctx.robot}):
         ctx.tracker.log_params({"action": spec.name, "n_train": spec.n_train, "n_test": spec.n_test,
-                                "features": spec.features, "classifier": ctx.classifier})
+                                "features": spec.features, "classifier": classifier})
         train, _ = obtain_dataset(ctx, spec, "train", spec.n_train)
         test, _ = obtain_dataset(ctx, spec, "test", spec.n_test)
-        model = clone(instantiate(dict(ctx.classifier), _convert_="all"))
+        model = clone(instantiate(dict(classifier), _convert_="all"))
         model.fit(features.transform(train), train["success"].to_numpy(bool))
         observed = test["success"].to_numpy(bool)
         predicted = np.asarray(model.predict(features.transform(test))).astype(bool)

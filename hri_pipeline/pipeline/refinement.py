@@ -11,7 +11,7 @@ turns points into INVALID (``inf``), the paper's mechanism for subgoal assertion
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
@@ -23,7 +23,8 @@ Predictor = Callable[[Mapping[str, np.ndarray]], np.ndarray]
 """Parameter columns -> predicted duration per row (a TrainedModel's ``predict``)."""
 
 Validity = Callable[[Mapping[str, np.ndarray]], np.ndarray]
-"""Parameter columns -> boolean mask, True where the step is predicted to succeed."""
+"""Parameter columns -> boolean mask, True where the step is predicted to succeed. A validity
+may offer ``relaxed() -> Validity | None``: a weaker check for when no point passes this one."""
 
 MODES = ("greedy", "refined", "chain")
 
@@ -102,6 +103,16 @@ class Refinement:
     predicted_s: np.ndarray
     wall_time_s: float
     result: OptimizeResult | None
+    relaxations: int = 0
+    """How often the failure models' checks were relaxed before a valid point was found."""
+
+
+def relaxed(validity: Mapping[str, Validity]) -> dict[str, Validity] | None:
+    """Each check's next weaker form (see ``Validity``), or None when none can be relaxed."""
+    weaker = {skill: getattr(check, "relaxed", lambda: None)() for skill, check in validity.items()}
+    if all(w is None for w in weaker.values()):
+        return None
+    return {skill: w if w is not None else validity[skill] for skill, w in weaker.items()}
 
 
 def bounds_with_fixed(plan: InstantiatedPlan, fixed: Mapping[str, float]) -> Bounds:
@@ -143,6 +154,13 @@ def refine_step(
     high = np.where([n in wanted for n in plan.free_names], bounds.high, mid)
     started = time.perf_counter()
     result = optimizer.minimize(objective, Bounds(low, high, plan.free_names), rng)
+    relaxations = 0
+    while not result.valid and (weaker := relaxed(objective.validity)) is not None:
+        # no candidate passes the failure models: rather than run an arbitrary point, ask less
+        # of them (e.g. drop the margins, then the certainty) and take the best of what passes
+        objective = replace(objective, validity=weaker)
+        result = optimizer.minimize(objective, Bounds(low, high, plan.free_names), rng)
+        relaxations += 1
     wall = time.perf_counter() - started
     values = np.asarray(result.x, dtype=float)
-    return Refinement(step, mode, values, objective.per_step(values[None, :])[0], wall, result)
+    return Refinement(step, mode, values, objective.per_step(values[None, :])[0], wall, result, relaxations)

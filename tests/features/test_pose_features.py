@@ -145,3 +145,15 @@ def test_goal_frame_obstacle_clearance_from_the_path_via_a_point_behind_the_goal
     assert clear == pytest.approx([0.5, 1.0])  # from the via point; from the goal
     with pytest.raises(ValueError, match="obstacle"):
         GoalFrameFeatures(via_m=(1.0,))
+
+
+def test_goal_frame_start_frame_sees_the_obstacle_from_the_robot():
+    f = GoalFrameFeatures(obstacle=("ball_x", "ball_y"), start_frame=True, mirror=False)
+    # robot at the origin facing +y; ball 1 m ahead and 0.5 m to its right; goal 2 m along +x
+    c = columns(x=0.0, y=0.0, phi=np.pi / 2, v=0.3, x_g=2.0, y_g=0.0, phi_g=0.0, v_g=0.0, ball_x=0.5, ball_y=1.0)
+    row = dict(zip(f.names, f.transform(c)[0]))
+    assert row["obs_fwd_start"] == pytest.approx(1.0)
+    assert row["obs_side_start"] == pytest.approx(-0.5)
+    assert row["goal_bearing_start"] == pytest.approx(-np.pi / 2)  # the goal lies to the right
+    with pytest.raises(ValueError, match="start_frame needs an obstacle"):
+        GoalFrameFeatures(start_frame=True)

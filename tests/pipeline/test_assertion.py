@@ -154,3 +154,39 @@ def test_success_probability_threshold_matches_scikit_learn(learner, threshold):
     expected = model.predict(Xp) if threshold == 0.5 else model.predict_proba(Xp)[:, 1] >= threshold
     np.testing.assert_array_equal(sure, np.asarray(expected, dtype=bool))
     assert 0 < sure.sum() < len(sure)
+
+
+def test_success_predictor_relaxes_margins_then_certainty():
+    from sklearn.tree import DecisionTreeClassifier
+
+    from hri_pipeline.features import RawFeatures
+    from hri_pipeline.pipeline.failure_models import SuccessPredictor
+
+    model = DecisionTreeClassifier().fit(np.array([[0.0], [1.0]]), [False, True])
+    strict = SuccessPredictor(model, RawFeatures(["x"]), 0.9, {"x": 0.1}, laplace=True)
+    no_margins = strict.relaxed()
+    assert no_margins.margins == {} and no_margins.min_probability == 0.9 and no_margins.laplace
+    plain = no_margins.relaxed()
+    assert plain.min_probability == 0.5 and not plain.laplace and plain.relaxed() is None
+
+
+def test_forest_laplace_averages_its_trees_corrected_leaf_shares():
+    from sklearn.ensemble import RandomForestClassifier
+
+    from hri_pipeline.features import RawFeatures
+    from hri_pipeline.pipeline.failure_models import SuccessPredictor
+
+    rng = np.random.default_rng(0)
+    X = rng.uniform(-2, 2, size=(300, 1))
+    y = (X[:, 0] + 0.3 * rng.standard_normal(300)) < 0.0
+    forest = RandomForestClassifier(n_estimators=7, min_samples_leaf=3, random_state=0).fit(X, y)
+    points = rng.uniform(-2, 2, (200, 1)).astype(np.float32)
+    expected = np.zeros(len(points))
+    for tree in forest.estimators_:
+        leaf = tree.apply(points)
+        share = tree.predict_proba(points)[:, 1]
+        n = tree.tree_.n_node_samples[leaf]
+        expected += (share * n + 1) / (n + 2) / len(forest.estimators_)
+    sure = SuccessPredictor(forest, RawFeatures(["x"]), 0.8, laplace=True)({"x": points[:, 0].astype(float)})
+    np.testing.assert_array_equal(sure, expected >= 0.8)
+    assert 0 < sure.sum() < len(sure)

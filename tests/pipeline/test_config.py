@@ -73,3 +73,11 @@ def test_cli_unknown_option_lists_choices(tmp_path):
     result = run_cli("robot=hovercraft", cwd=tmp_path)
     assert result.returncode != 0
     assert "Available options" in result.stderr and "pioneer" in result.stderr
+
+
+def test_an_action_may_name_its_own_failure_classifier():
+    from hri_pipeline.pipeline.context_builder import action_specs
+
+    specs = action_specs(compose_config(["robot=pioneer"]))
+    assert specs["goto_pose_near_ball"].classifier["_target_"] == "sklearn.ensemble.RandomForestClassifier"
+    assert specs["approach_ball"].classifier is None  # the run's classifier: the paper's decision tree

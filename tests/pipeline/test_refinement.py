@@ -93,3 +93,28 @@ def test_greedy_choice_respects_the_next_steps_failure_model():
     validity = {"second": lambda c: c["a"] > 1.0}
     greedy = refine_step(plan, PREDICTORS, 0, "greedy", GridOptimizer(points_per_dim=601), np.random.default_rng(0), {}, validity=validity)
     assert greedy.values[0] == pytest.approx(1.0, abs=0.02)  # as straight as allowed
+
+
+class _Relaxable:
+    """A check that rejects every point until relaxed ``steps`` times."""
+
+    def __init__(self, strict: int, accept) -> None:
+        self.strict, self.accept = strict, accept
+
+    def __call__(self, c):
+        return np.zeros(len(c["a"]), dtype=bool) if self.strict else self.accept(c)
+
+    def relaxed(self):
+        return _Relaxable(self.strict - 1, self.accept) if self.strict else None
+
+
+def test_refinement_relaxes_the_failure_checks_when_no_point_passes():
+    plan = two_step_plan()
+    grid = GridOptimizer(points_per_dim=601)
+    validity = {"second": _Relaxable(2, lambda c: c["a"] < 1.0)}
+    refined = refine_step(plan, PREDICTORS, 0, "refined", grid, np.random.default_rng(0), {}, validity=validity)
+    assert refined.relaxations == 2 and refined.result.valid
+    assert refined.values[0] == pytest.approx(1.0, abs=0.02)  # the best point the relaxed check accepts
+    never = refine_step(plan, PREDICTORS, 0, "refined", grid, np.random.default_rng(0), {},
+                        validity={"second": lambda c: np.zeros(len(c["a"]), dtype=bool)})
+    assert never.relaxations == 0 and not never.result.valid and np.isinf(never.predicted_s).all()

@@ -4,7 +4,7 @@ asserted, subgoal refinement where it lies."""
 
 from __future__ import annotations
 
-from typing import Sequence
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 import pandas as pd
@@ -14,7 +14,7 @@ from hri_pipeline.pipeline import assertion_plots
 from hri_pipeline.pipeline.assertion import SubgoalSpec, assert_subgoals
 from hri_pipeline.pipeline.context import RunContext
 from hri_pipeline.pipeline.evaluation import EpisodeJob, ExecutionSetup, outcomes_table, run_parallel
-from hri_pipeline.pipeline.failure_models import TrainedClassifier, ensure_failure_model
+from hri_pipeline.pipeline.failure_models import SuccessPredictor, TrainedClassifier, ensure_failure_model
 from hri_pipeline.pipeline.sampling import episode_rng, parse_sampler, sample_parameters
 from hri_pipeline.pipeline.scenarios.refinement import predictors_for
 from hri_pipeline.planning import InstantiatedPlan, InstantiatedStep, StepParameter
@@ -47,11 +47,9 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
     subgoal_params = get_class(ctx.action(spec.skill).collection.skill["_target_"]).parameter_names
     distributions = parse_sampler(action.collection.sampler, tuple(skill_class.parameter_names))
     episodes = [sample_parameters(distributions, episode_rng(ctx.seed, "eval", i)) for i in range(int(s["n_episodes"]))]
-    validity = {action.name: failure.predictor(float(s.get("min_success_probability", 0.5)), s.get("failure_margins"),
-                                               bool(s.get("laplace", False)))}
+    validity = {action.name: _guard(failure, s)}
     if leg is not None:
-        validity[spec.skill] = leg.predictor(float(s["subgoal"].get("min_success_probability", 0.5)),
-                                             s["subgoal"].get("failure_margins"), bool(s.get("laplace", False)))
+        validity[spec.skill] = _guard(leg, {"laplace": s.get("laplace", False), **s["subgoal"]})
     jobs, asserted = [], []
     for i, params in enumerate(episodes):
         plain = bound_plan(action.name, params, skill_class.parameter_names)
@@ -82,6 +80,7 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
         "assertion/predicted_fail_rate": float(np.mean(asserted)),
         "assertion/success_without": float(wide["without_assertion"].mean()),
         "assertion/success_with": float(wide["with_assertion"].mean()),
+        "assertion/relaxed_rate": float(table.loc[table["mode"] == "with_assertion", "relaxations"].gt(0).mean()),
         "assertion/success_with_when_asserted": float(wide["with_assertion"][np.array(asserted)].mean()) if any(asserted) else float("nan"),
         "assertion/mean_duration_without_s": float(durations["without_assertion"][wide["without_assertion"]].mean()),
         "assertion/mean_duration_with_s": float(durations["with_assertion"][wide["with_assertion"]].mean()),
@@ -101,6 +100,12 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
     figure = assertion_plots.approaches_figure(execution, [jobs[2 * i + 1] for i in shown], ctx.world)
     ctx.tracker.log_figure(figure, "figures/asserted_approaches.png")
     assertion_plots.close(figure)
+
+
+def _guard(trained: TrainedClassifier, settings: Mapping[str, Any]) -> SuccessPredictor:
+    """The success check refinement uses: certainty, margins and Laplace from ``settings``."""
+    return trained.predictor(float(settings.get("min_success_probability", 0.5)), settings.get("failure_margins"),
+                             bool(settings.get("laplace", False)))
 
 
 def _trained_failure_model(ctx: RunContext, action: str, prefix: str) -> TrainedClassifier:
