@@ -9,6 +9,8 @@ n_episodes: 100
 min_success_probability: 0.9   # the approach from the subgoal: only where the failure model is sure ...
 laplace: true                  # ... counting a small pure leaf as less sure: (s+1)/(n+2) ...
 failure_margins: {x: 0.2, y: 0.2, phi: 0.4}   # ... also with the subgoal missed by twice goto_pose's tolerance
+failure_cost_s: 30.0           # a touched ball costs about 4 approaches: refinement adds (1 - p) x 30 s, so it
+                               # takes a safer subgoal over a slightly faster, less sure one
 subgoal:
   skill: goto_pose_near_ball   # reaches the asserted subgoal (goto_pose, with the ball lying there)
   goal_parameters: [x_g, y_g, phi_g, v_g]
@@ -18,6 +20,7 @@ subgoal:
   failure_model: goto_pose_near_ball    # subgoals whose leg is predicted to touch the ball are INVALID
   min_success_probability: 0.9   # the leg's random forest must be that sure (held out: 99.8 % of the legs it
   laplace: false               # accepts at 0.9 succeed, so no ball margins); its averaged leaf shares need no Laplace
+  failure_cost_s: 30.0
   ranges:                      # where the subgoal may lie (field, m; m/s)
     x: [-4.5, 4.5]
     y: [-2.5, 2.5]

@@ -38,6 +38,9 @@ class SuccessPredictor:
     min_probability: float = 0.5
     margins: Mapping[str, float] = field(default_factory=dict)
     laplace: bool = False
+    failure_cost_s: float = 0.0
+    """What a failure costs (s): ``assess`` prices a point at (1 - success probability) times
+    this, so refinement weighs a faster but riskier subgoal against a safer one."""
 
     def relaxed(self) -> "SuccessPredictor | None":
         """The next weaker check, for when no candidate passes this one: first without the
@@ -49,34 +52,50 @@ class SuccessPredictor:
         return None
 
     def __call__(self, columns: Mapping[str, np.ndarray]) -> np.ndarray:
+        return self._verdict(self._variant_shares(columns)).all(axis=0)
+
+    def assess(self, columns: Mapping[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+        """The verdict and the expected seconds lost to failure (at the least sure margin)."""
+        shares = self._variant_shares(columns)
+        return self._verdict(shares).all(axis=0), self.failure_cost_s * (1.0 - shares.min(axis=0))
+
+    def _variant_shares(self, columns: Mapping[str, np.ndarray]) -> np.ndarray:
+        """(1 + 2 * len(margins), n) success shares: at the point and moved by each margin."""
         n = len(next(iter(columns.values())))
         shifts = [(name, sign * float(delta)) for name, delta in self.margins.items() for sign in (-1.0, 1.0)]
         variants = 1 + len(shifts)
         stacked = {k: np.tile(np.broadcast_to(np.asarray(v, dtype=float), (n,)), variants) for k, v in columns.items()}
         for i, (name, shift) in enumerate(shifts, start=1):
             stacked[name][i * n : (i + 1) * n] += shift
-        return self._at(stacked).reshape(variants, n).all(axis=0)  # one classifier call for all
+        return self._shares(stacked).reshape(variants, n)  # one classifier call for all
 
-    def _at(self, columns: Mapping[str, np.ndarray]) -> np.ndarray:
+    def _verdict(self, share: np.ndarray) -> np.ndarray:
+        if self.min_probability <= 0.5 and not self.laplace:
+            return share > 0.5  # predict(): the first class (False) wins a tie
+        return share >= self.min_probability
+
+    def _shares(self, columns: Mapping[str, np.ndarray]) -> np.ndarray:
+        """The classifier's success probability per row (a plain verdict as 0 / 1 where it
+        has no probabilities or only its verdict is asked for)."""
         X = self.features.transform(columns)
         trees = trees_of(self.model)
         if self.laplace and trees is None:
             raise TypeError(f"laplace success estimates need a decision tree or forest, not {type(self.model).__name__}")
         classes = list(self.model.classes_)
         if True not in classes:
-            return np.zeros(len(X), dtype=bool)
+            return np.zeros(len(X))
         if trees is not None:
             if not np.isfinite(X).all():  # as scikit-learn's trees: infinity raises, NaN is routed
                 check_array(X, ensure_all_finite="allow-nan")
-            return self._leaf_verdict(X, trees, classes.index(True))
-        if self.min_probability <= 0.5 or not hasattr(self.model, "predict_proba"):
-            return np.asarray(self.model.predict(X)).astype(bool)
-        return self.model.predict_proba(X)[:, classes.index(True)] >= self.min_probability
+            return self._leaf_shares(X, trees, classes.index(True))
+        if not hasattr(self.model, "predict_proba") or (self.min_probability <= 0.5 and not self.failure_cost_s):
+            return np.asarray(self.model.predict(X)).astype(float)
+        return self.model.predict_proba(X)[:, classes.index(True)]
 
-    def _leaf_verdict(self, X: np.ndarray, trees: Sequence[DecisionTreeClassifier], success_column: int) -> np.ndarray:
+    def _leaf_shares(self, X: np.ndarray, trees: Sequence[DecisionTreeClassifier], success_column: int) -> np.ndarray:
         """The trees' leaf statistics read directly (the optimiser's hot path: scikit-learn's
         input validation would cost more than the lookup); a forest averages its trees' leaf
-        shares as its ``predict_proba`` does; same thresholds as ``predict``."""
+        shares as its ``predict_proba`` does."""
         X32 = np.ascontiguousarray(X, dtype=np.float32)
         share = np.zeros(len(X))
         for estimator in trees:
@@ -88,10 +107,7 @@ class SuccessPredictor:
                 n = tree.n_node_samples[leaves]
                 leaf_share = (leaf_share * n + 1.0) / (n + 2.0)
             share += leaf_share
-        share /= len(trees)
-        if self.min_probability <= 0.5 and not self.laplace:
-            return share > 0.5  # predict(): the first class (False) wins a tie
-        return share >= self.min_probability
+        return share / len(trees)
 
 
 def trees_of(model: Any) -> Sequence[DecisionTreeClassifier] | None:
@@ -114,9 +130,10 @@ class TrainedClassifier:
     reused: bool
 
     def predictor(
-        self, min_probability: float = 0.5, margins: Mapping[str, float] | None = None, laplace: bool = False
+        self, min_probability: float = 0.5, margins: Mapping[str, float] | None = None, laplace: bool = False,
+        failure_cost_s: float = 0.0,
     ) -> SuccessPredictor:
-        return SuccessPredictor(self.model, self.features, min_probability, dict(margins or {}), laplace)
+        return SuccessPredictor(self.model, self.features, min_probability, dict(margins or {}), laplace, failure_cost_s)
 
 
 def confusion_table(observed_success: np.ndarray, predicted_success: np.ndarray) -> pd.DataFrame:

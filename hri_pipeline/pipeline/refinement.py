@@ -24,7 +24,9 @@ Predictor = Callable[[Mapping[str, np.ndarray]], np.ndarray]
 
 Validity = Callable[[Mapping[str, np.ndarray]], np.ndarray]
 """Parameter columns -> boolean mask, True where the step is predicted to succeed. A validity
-may offer ``relaxed() -> Validity | None``: a weaker check for when no point passes this one."""
+may offer ``relaxed() -> Validity | None``: a weaker check for when no point passes this one,
+and ``assess(columns) -> (mask, seconds)``: the mask and the expected time a failure costs
+(its probability times its price), which the objective adds to the predicted durations."""
 
 MODES = ("greedy", "refined", "chain")
 
@@ -66,17 +68,27 @@ class ChainObjective:
                 per_step[k][name] = np.full(len(X), float(value))
         return per_step
 
-    def valid(self, columns: list[dict[str, np.ndarray]], n: int) -> np.ndarray:
-        """True where every checked step's failure model predicts success."""
-        ok = np.ones(n, dtype=bool)
+    def checks(self, columns: list[dict[str, np.ndarray]], n: int) -> tuple[np.ndarray, np.ndarray]:
+        """True where every checked step's failure model predicts success, and the expected
+        seconds lost to failures (checks that price them, see ``Validity``)."""
+        ok, risk_s = np.ones(n, dtype=bool), np.zeros(n)
         for k in sorted(set(self.steps) | set(self.constrained_steps)):
-            skill = self.plan.steps[k].skill
-            if skill in self.validity:
-                ok &= np.asarray(self.validity[skill](columns[k]), dtype=bool)
-        return ok
+            check = self.validity.get(self.plan.steps[k].skill)
+            if check is None:
+                continue
+            if hasattr(check, "assess"):
+                passed, cost_s = check.assess(columns[k])
+                risk_s += cost_s
+            else:
+                passed = check(columns[k])
+            ok &= np.asarray(passed, dtype=bool)
+        return ok, risk_s
 
     def per_step(self, X: np.ndarray) -> np.ndarray:
         """(n, len(steps)) predicted durations; rows of INVALID points are ``inf``."""
+        return self._evaluate(np.atleast_2d(X))[0]
+
+    def _evaluate(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         columns = self.step_columns(X)
         out = np.empty((len(X), len(self.steps)))
         for j, k in enumerate(self.steps):
@@ -85,12 +97,16 @@ class ChainObjective:
             if not np.all(np.isfinite(predicted)):
                 raise ValueError(f"duration model of {skill!r} predicted non-finite values")
             out[:, j] = predicted
+        risk_s = np.zeros(len(X))
         if self.validity:
-            out[~self.valid(columns, len(X))] = np.inf
-        return out
+            ok, risk_s = self.checks(columns, len(X))
+            out[~ok] = np.inf
+        return out, risk_s
 
     def __call__(self, X: np.ndarray) -> np.ndarray:
-        return self.per_step(np.atleast_2d(X)).sum(axis=1)
+        """Summed predicted durations plus the expected cost of failures."""
+        durations, risk_s = self._evaluate(np.atleast_2d(X))
+        return durations.sum(axis=1) + risk_s
 
 
 @dataclass(frozen=True)

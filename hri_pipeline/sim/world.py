@@ -11,13 +11,40 @@ Only ``hri_pipeline.sim`` imports pybullet.
 
 from __future__ import annotations
 
-from typing import Callable, Sequence
+import contextlib
+import ctypes
+import os
+import sys
+from typing import Callable, Iterator, Sequence
 
 import pybullet as p
 import pybullet_data
 from pybullet_utils.bullet_client import BulletClient
 
 SubstepCallback = Callable[[int], None]
+
+
+@contextlib.contextmanager
+def _native_stdout_silenced() -> Iterator[None]:
+    """Drop what native code prints to stdout meanwhile (pybullet's ``argv[0]=`` on every
+    connect, which would interleave with the progress bars of every worker)."""
+    try:
+        fd = sys.stdout.fileno()
+    except (AttributeError, OSError, ValueError):  # no real stdout (e.g. captured): nothing to do
+        yield
+        return
+    sys.stdout.flush()
+    saved = os.dup(fd)
+    try:
+        with open(os.devnull, "w") as devnull:
+            os.dup2(devnull.fileno(), fd)
+            try:
+                yield
+            finally:
+                ctypes.CDLL(None).fflush(None)  # C's buffered output goes to /dev/null, not later
+                os.dup2(saved, fd)
+    finally:
+        os.close(saved)
 
 
 class SimWorld:
@@ -38,7 +65,8 @@ class SimWorld:
         self.physics_hz = float(physics_hz)
         self.control_hz = float(control_hz)
         self.substeps_per_control = int(round(substeps))
-        self.client = BulletClient(connection_mode=p.GUI if gui else p.DIRECT)
+        with _native_stdout_silenced():
+            self.client = BulletClient(connection_mode=p.GUI if gui else p.DIRECT)
         self.client.setAdditionalSearchPath(pybullet_data.getDataPath())
         self.client.setPhysicsEngineParameter(
             fixedTimeStep=self.dt_physics_s, deterministicOverlappingPairs=1

@@ -190,3 +190,19 @@ def test_forest_laplace_averages_its_trees_corrected_leaf_shares():
     sure = SuccessPredictor(forest, RawFeatures(["x"]), 0.8, laplace=True)({"x": points[:, 0].astype(float)})
     np.testing.assert_array_equal(sure, expected >= 0.8)
     assert 0 < sure.sum() < len(sure)
+
+
+def test_success_predictor_prices_failure_at_its_least_sure_margin():
+    from sklearn.tree import DecisionTreeClassifier
+
+    from hri_pipeline.features import RawFeatures
+    from hri_pipeline.pipeline.failure_models import SuccessPredictor
+
+    x = np.concatenate([np.linspace(0, 0.9, 10), np.linspace(1.0, 1.9, 10)])
+    success = np.concatenate([np.ones(10, bool), np.arange(10) % 4 != 0])  # 10/10, then 7/10
+    model = DecisionTreeClassifier(max_depth=1).fit(x[:, None], success)
+    check = SuccessPredictor(model, RawFeatures(["x"]), 0.6, {"x": 0.5}, failure_cost_s=20.0)
+    ok, cost = check.assess({"x": np.array([0.2, 0.7])})
+    assert ok.tolist() == [True, True]  # 0.7 >= 0.6 also at x + 0.5
+    np.testing.assert_allclose(cost, [0.0, 20.0 * 0.3])  # x = 0.7 may start at 1.2: 3 in 10 fail there
+    np.testing.assert_array_equal(check({"x": np.array([0.2, 0.7])}), ok)

@@ -118,3 +118,25 @@ def test_refinement_relaxes_the_failure_checks_when_no_point_passes():
     never = refine_step(plan, PREDICTORS, 0, "refined", grid, np.random.default_rng(0), {},
                         validity={"second": lambda c: np.zeros(len(c["a"]), dtype=bool)})
     assert never.relaxations == 0 and not never.result.valid and np.isinf(never.predicted_s).all()
+
+
+class _Priced:
+    """Accepts every point; a failure at ``a`` has probability |a| / 4 and costs 10 s."""
+
+    def __call__(self, c):
+        return np.ones(len(c["a"]), dtype=bool)
+
+    def assess(self, c):
+        return self(c), 10.0 * np.abs(c["a"]) / 4.0
+
+
+def test_priced_failures_pull_the_choice_towards_safer_points_and_stay_out_of_durations():
+    plan = two_step_plan()
+    grid = GridOptimizer(points_per_dim=601)
+    priced = refine_step(plan, PREDICTORS, 0, "refined", grid, np.random.default_rng(0), {}, validity={"second": _Priced()})
+    # cost 1 + |a| + 1 + 2 |a - 2| + 2.5 |a|: the risk outweighs the second step's pull towards a = 2
+    assert priced.values[0] == pytest.approx(0.0, abs=0.02)
+    objective = ChainObjective(plan, PREDICTORS, (0, 1), validity={"second": _Priced()})
+    x = np.array([[2.0]])
+    np.testing.assert_allclose(objective.per_step(x), [[3.0, 1.0]])  # durations only
+    np.testing.assert_allclose(objective(x), [3.0 + 1.0 + 5.0])

@@ -103,9 +103,10 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
 
 
 def _guard(trained: TrainedClassifier, settings: Mapping[str, Any]) -> SuccessPredictor:
-    """The success check refinement uses: certainty, margins and Laplace from ``settings``."""
+    """The success check refinement uses: certainty, margins, Laplace and the price of a
+    failure from ``settings``."""
     return trained.predictor(float(settings.get("min_success_probability", 0.5)), settings.get("failure_margins"),
-                             bool(settings.get("laplace", False)))
+                             bool(settings.get("laplace", False)), float(settings.get("failure_cost_s", 0.0)))
 
 
 def _trained_failure_model(ctx: RunContext, action: str, prefix: str) -> TrainedClassifier:
