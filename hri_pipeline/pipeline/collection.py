@@ -17,12 +17,15 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Mapping
 
+import numpy as np
 import pandas as pd
-from hydra.utils import instantiate
+from hydra.utils import get_class, instantiate
 from joblib import Parallel, delayed
 
 from hri_pipeline.pipeline.progress import Progress
-from hri_pipeline.pipeline.sampling import episode_rng, parse_sampler, sample_parameters
+from hri_pipeline.pipeline.sampling import Distribution, episode_rng, parse_sampler, sample_parameters
+
+MAX_DRAWS = 1000
 
 OUTCOME_COLUMNS = ("duration_s", "success", "failure")
 
@@ -54,6 +57,7 @@ class CollectionSpec:
                 "seed": self.seed,
                 "chunk_size": self.chunk_size,
                 "extra": self.extra,
+                **({"valid_starts": True} if hasattr(get_class(self.skill["_target_"]), "start_is_valid") else {}),
             },
             sort_keys=True,
             default=str,
@@ -72,8 +76,7 @@ def run_chunk(spec: CollectionSpec, split: str, chunk: int, n_episodes: int) -> 
     try:
         for index in range(start, stop):
             rng = episode_rng(spec.seed, split, index)
-            params = sample_parameters(distributions, rng)
-            skill.reset_to(world, params)
+            params = draw_episode(skill, world, distributions, rng)
             outcome = skill.execute(world, params, rng)
             rows.append(
                 {
@@ -87,6 +90,18 @@ def run_chunk(spec: CollectionSpec, split: str, chunk: int, n_episodes: int) -> 
     finally:
         world.close()
     return pd.DataFrame(rows)
+
+
+def draw_episode(skill: Any, world: Any, distributions: tuple[Distribution, ...], rng: np.random.Generator) -> dict[str, float]:
+    """Sample a task context and ``reset_to`` it; a skill with ``start_is_valid`` rejects
+    impossible starts, which are redrawn from the same generator (so episode ``i`` stays a
+    function of its seed)."""
+    for _ in range(MAX_DRAWS):
+        params = sample_parameters(distributions, rng)
+        skill.reset_to(world, params)
+        if not hasattr(skill, "start_is_valid") or skill.start_is_valid(world):
+            return params
+    raise RuntimeError(f"sampler of {skill.name!r}: no valid start in {MAX_DRAWS} draws (is the ball always inside the robot?)")
 
 
 class ChunkStore:

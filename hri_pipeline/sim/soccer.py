@@ -205,6 +205,11 @@ class SoccerWorld(SimWorld):
     def _robot_touches_ball(self) -> bool:
         return self.in_contact(self.robot_id, self.ball_id)
 
+    def ball_inside_robot(self) -> bool:
+        """Whether the ball interpenetrates the robot (chassis or bar): not a physical state."""
+        points = self.client.getClosestPoints(self.robot_id, self.ball_id, 0.0)
+        return any(point[8] < 0.0 for point in points)
+
     # -- ball ------------------------------------------------------------------------------
     def ball_position(self) -> tuple[float, float]:
         pos, _ = self.client.getBasePositionAndOrientation(self.ball_id)

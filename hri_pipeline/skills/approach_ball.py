@@ -92,6 +92,11 @@ class ApproachBall:
         check_params(self, params)
         place_robot_and_ball(world, params, self.ball(params))
 
+    def start_is_valid(self, world: SoccerWorld) -> bool:
+        """After ``reset_to``: a start with the ball inside the robot is no state to start from
+        (random starts redraw it, see ``collection.draw_episode``)."""
+        return not world.ball_inside_robot()
+
     def execute(
         self,
         world: SoccerWorld,

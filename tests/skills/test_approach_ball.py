@@ -118,3 +118,29 @@ def test_goto_pose_near_ball_fails_when_it_drives_through_the_ball(world):
     out = skill.execute(world, past, np.random.default_rng(0))
     assert out.success, out
     assert world.ball_position() == pytest.approx((0.0, 1.5), abs=1e-3)  # untouched
+
+
+def test_a_start_with_the_ball_inside_the_robot_is_no_valid_start(world):
+    skill = ApproachBall()
+    skill.reset_to(world, params(0.0, 0.0, 0.0, 0.0, 0.3, 0.0, 0.0, 0.0))  # ball between the bar plates' roots
+    assert not skill.start_is_valid(world)
+    skill.reset_to(world, params(0.0, 0.0, 0.0, 0.0, -0.4, 0.0, 0.0, 0.0))  # 4 cm behind the chassis
+    assert skill.start_is_valid(world)
+
+
+def test_random_starts_redraw_impossible_ones_from_the_same_seed(world):
+    from hri_pipeline.pipeline.collection import draw_episode
+    from hri_pipeline.pipeline.sampling import parse_sampler
+
+    sampler = {"x": {"low": -0.6, "high": 0.6}, "y": {"low": -0.6, "high": 0.6}, "phi": {"low": -3.0, "high": 3.0},
+               "v": {"value": 0.0}, "x_g": {"value": 0.0}, "y_g": {"value": 0.0}, "phi_g": {"value": 0.0}, "v_g": {"value": 0.0}}
+    skill = ApproachBall()
+    distributions = parse_sampler(sampler, skill.parameter_names)
+    drawn = [draw_episode(skill, world, distributions, np.random.default_rng(seed)) for seed in range(20)]
+    for p in drawn:
+        skill.reset_to(world, p)
+        assert skill.start_is_valid(world)
+    assert drawn == [draw_episode(skill, world, distributions, np.random.default_rng(seed)) for seed in range(20)]
+    inside = parse_sampler({**sampler, "x": {"value": 0.0}, "y": {"value": 0.0}}, skill.parameter_names)
+    with pytest.raises(RuntimeError, match="approach_ball.*no valid start"):
+        draw_episode(skill, world, inside, np.random.default_rng(0))

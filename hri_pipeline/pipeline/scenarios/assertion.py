@@ -8,14 +8,15 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 import pandas as pd
-from hydra.utils import get_class
+from hydra.utils import get_class, instantiate
 
 from hri_pipeline.pipeline import assertion_plots
 from hri_pipeline.pipeline.assertion import SubgoalSpec, assert_subgoals
 from hri_pipeline.pipeline.context import RunContext
 from hri_pipeline.pipeline.evaluation import EpisodeJob, ExecutionSetup, outcomes_table, run_parallel
 from hri_pipeline.pipeline.failure_models import SuccessPredictor, TrainedClassifier, ensure_failure_model
-from hri_pipeline.pipeline.sampling import episode_rng, parse_sampler, sample_parameters
+from hri_pipeline.pipeline.collection import CollectionSpec, draw_episode
+from hri_pipeline.pipeline.sampling import Distribution, episode_rng, parse_sampler
 from hri_pipeline.pipeline.scenarios.refinement import predictors_for
 from hri_pipeline.planning import InstantiatedPlan, InstantiatedStep, StepParameter
 
@@ -46,7 +47,7 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
     skill_class = get_class(action.collection.skill["_target_"])
     subgoal_params = get_class(ctx.action(spec.skill).collection.skill["_target_"]).parameter_names
     distributions = parse_sampler(action.collection.sampler, tuple(skill_class.parameter_names))
-    episodes = [sample_parameters(distributions, episode_rng(ctx.seed, "eval", i)) for i in range(int(s["n_episodes"]))]
+    episodes = _draw_episodes(ctx, action.collection, distributions, int(s["n_episodes"]))
     validity = {action.name: _guard(failure, s)}
     if leg is not None:
         validity[spec.skill] = _guard(leg, {"laplace": s.get("laplace", False), **s["subgoal"]})
@@ -100,6 +101,16 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
     figure = assertion_plots.approaches_figure(execution, [jobs[2 * i + 1] for i in shown], ctx.world)
     ctx.tracker.log_figure(figure, "figures/asserted_approaches.png")
     assertion_plots.close(figure)
+
+
+def _draw_episodes(ctx: RunContext, collection: CollectionSpec, distributions: tuple[Distribution, ...], n: int) -> list[dict[str, float]]:
+    """The evaluation's random approaches, drawn as the training ones (valid starts only)."""
+    world = instantiate(dict(ctx.world), _convert_="all")
+    skill = instantiate(dict(collection.skill), _convert_="all")
+    try:
+        return [draw_episode(skill, world, distributions, episode_rng(ctx.seed, "eval", i)) for i in range(n)]
+    finally:
+        world.close()
 
 
 def _guard(trained: TrainedClassifier, settings: Mapping[str, Any]) -> SuccessPredictor:
