@@ -25,6 +25,7 @@ subgoal:
     x: [-4.5, 4.5]
     y: [-2.5, 2.5]
     v: [0.0, 0.05]             # (nearly) stop there: a moving start carries its turn rate, which the model cannot see
+  near: {x: [x_g, 2.0], y: [y_g, 2.0]}   # ... and within 2 m of the ball: the leg model learned goals there
 models:                        # duration predictors for refining the subgoal
   approach_ball:
     action: goto_pose

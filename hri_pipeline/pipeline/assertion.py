@@ -26,7 +26,10 @@ class SubgoalSpec:
     ``context``: further parameters of the inserted skill taken from the failing step (e.g.
     ``ball_x: x_g``, where the ball lies that the leg to the subgoal must not touch), and
     ``aligned``: subgoal parameters that are not free but equal to one of the failing step's
-    (e.g. ``phi: phi_g``: the subgoal faces the way the failing step must arrive)."""
+    (e.g. ``phi: phi_g``: the subgoal faces the way the failing step must arrive), and ``near``:
+    subgoal parameters kept within a distance of one of the failing step's bound parameters
+    (e.g. ``x: [x_g, 2.0]``: within 2 m of the ball, where the leg's failure model has data),
+    besides their ``ranges``."""
 
     skill: str
     goal_parameters: tuple[str, ...]
@@ -34,6 +37,7 @@ class SubgoalSpec:
     ranges: Mapping[str, tuple[float, float]]
     context: Mapping[str, str] = field(default_factory=dict)
     aligned: Mapping[str, str] = field(default_factory=dict)
+    near: Mapping[str, tuple[str, float]] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if len(self.goal_parameters) != len(self.start_parameters):
@@ -41,6 +45,9 @@ class SubgoalSpec:
         unknown = sorted(set(self.aligned) - set(self.start_parameters))
         if unknown:
             raise KeyError(f"assertion.aligned names {unknown}, which are not subgoal start_parameters")
+        unknown = sorted(set(self.near) - set(self.ranges))
+        if unknown:
+            raise KeyError(f"assertion.near names {unknown}, which are not free subgoal parameters with ranges")
         missing = [p for p in self.start_parameters if p not in self.ranges and p not in self.aligned]
         if missing:
             raise KeyError(f"assertion.ranges has no range for subgoal parameters {missing}")
@@ -58,7 +65,7 @@ def insert_subgoal(plan: InstantiatedPlan, step: int, spec: SubgoalSpec, skill_p
     prefix = f"subgoal{step}"
     of_failing = {p.name: p for p in failing.parameters}
     free_names = [p for p in spec.start_parameters if p not in spec.aligned]
-    free = tuple(FreeParameter(f"{prefix}.{p}", *map(float, spec.ranges[p])) for p in free_names)
+    free = tuple(FreeParameter(f"{prefix}.{p}", *_subgoal_range(spec, p, of_failing)) for p in free_names)
 
     def subgoal(p: str, name: str) -> StepParameter:
         """Subgoal parameter ``p`` as the step parameter ``name``: free, or aligned."""
@@ -85,6 +92,21 @@ def insert_subgoal(plan: InstantiatedPlan, step: int, spec: SubgoalSpec, skill_p
     )
     later = tuple(InstantiatedStep(s.index + 1, s.skill, s.action, s.args, s.parameters) for s in plan.steps[step + 1 :])
     return InstantiatedPlan(plan.steps[:step] + (inserted, moved) + later, plan.free_parameters + free, plan.causal_links)
+
+
+def _subgoal_range(spec: SubgoalSpec, p: str, of_failing: Mapping[str, StepParameter]) -> tuple[float, float]:
+    """``spec.ranges[p]``, narrowed to ``spec.near[p]`` around the failing step's parameter."""
+    low, high = map(float, spec.ranges[p])
+    if p not in spec.near:
+        return low, high
+    anchor, distance = spec.near[p]
+    value = of_failing[anchor].value if anchor in of_failing else None
+    if value is None:
+        raise KeyError(f"assertion.near.{p} is relative to {anchor!r}, which is not a bound parameter of the failing step")
+    low, high = max(low, value - float(distance)), min(high, value + float(distance))
+    if low > high:
+        raise ValueError(f"assertion: no subgoal {p} within {distance} of {anchor}={value} inside the range {spec.ranges[p]}")
+    return low, high
 
 
 def assert_subgoals(

@@ -206,3 +206,17 @@ def test_success_predictor_prices_failure_at_its_least_sure_margin():
     assert ok.tolist() == [True, True]  # 0.7 >= 0.6 also at x + 0.5
     np.testing.assert_allclose(cost, [0.0, 20.0 * 0.3])  # x = 0.7 may start at 1.2: 3 in 10 fail there
     np.testing.assert_array_equal(check({"x": np.array([0.2, 0.7])}), ok)
+
+
+def test_subgoal_kept_near_a_parameter_of_the_failing_step():
+    spec = SubgoalSpec("goto_pose", SPEC.goal_parameters, SPEC.start_parameters, SPEC.ranges, near={"x": ("x_g", 1.5)})
+    plan, _ = assert_subgoals(approach(2.0), FAILURE, spec, POSE)
+    low, high = plan.bounds
+    assert dict(zip(plan.free_names, zip(low, high)))["subgoal0.x"] == (-1.5, 1.5)  # the ball at x_g = 0
+    assert dict(zip(plan.free_names, zip(low, high)))["subgoal0.y"] == (-2.0, 2.0)  # y: its range only
+    with pytest.raises(KeyError, match="near"):
+        SubgoalSpec("goto_pose", SPEC.goal_parameters, SPEC.start_parameters, SPEC.ranges, near={"w": ("x_g", 1.0)})
+    far = SubgoalSpec("goto_pose", SPEC.goal_parameters, SPEC.start_parameters, {**SPEC.ranges, "x": (8.5, 9.5)},
+                      near={"x": ("x_g", 1.0)})  # no x in [8.5, 9.5] is within 1 m of the ball at 0
+    with pytest.raises(ValueError, match="no subgoal x within"):
+        assert_subgoals(approach(2.0), FAILURE, far, POSE)

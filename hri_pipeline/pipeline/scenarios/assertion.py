@@ -31,7 +31,8 @@ def subgoal_spec(ctx: RunContext) -> SubgoalSpec:
     s = ctx.scenario_settings["subgoal"]
     return SubgoalSpec(str(s["skill"]), tuple(s["goal_parameters"]), tuple(s["start_parameters"]),
                        {k: tuple(map(float, v)) for k, v in s["ranges"].items()}, dict(s.get("context") or {}),
-                       dict(s.get("aligned") or {}))
+                       dict(s.get("aligned") or {}),
+                       {k: (str(v[0]), float(v[1])) for k, v in (s.get("near") or {}).items()})
 
 
 def run(ctx: RunContext, stages: Sequence[str]) -> None:
