@@ -6,6 +6,7 @@ kind: assertion
 stages: [train, evaluate]
 action: approach_ball          # robot.actions.approach_ball: sampler = the random approaches
 n_episodes: 100
+first_episode: 0               # episodes first_episode ... + n_episodes - 1 (e.g. 1000: a validation block)
 min_success_probability: 0.9   # the approach from the subgoal: only where the failure model is sure ...
 laplace: true                  # ... counting a small pure leaf as less sure: (s+1)/(n+2) ...
 failure_margins: {x: 0.2, y: 0.2, phi: 0.4}   # ... also with the subgoal missed by twice goto_pose's tolerance

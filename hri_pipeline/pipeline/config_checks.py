@@ -60,6 +60,11 @@ RULES = (
     Rule("robot.world.*_radps2.*", float, 0, exclusive_minimum=True),
     Rule("robot.actions.*.skill.timeout_s", float, 0, exclusive_minimum=True),
     Rule("scenario.n_episodes", int, 1),
+    Rule("scenario.first_episode", int, 0),
+    Rule("scenario.failure_cost_s", float, 0),
+    Rule("scenario.subgoal.failure_cost_s", float, 0),
+    Rule("scenario.min_success_probability", float, 0),
+    Rule("scenario.subgoal.min_success_probability", float, 0),
 )
 
 

@@ -135,6 +135,12 @@ class TrainedClassifier:
     ) -> SuccessPredictor:
         return SuccessPredictor(self.model, self.features, min_probability, dict(margins or {}), laplace, failure_cost_s)
 
+    def guard(self, settings: Mapping[str, Any]) -> SuccessPredictor:
+        """The check refinement uses, from a scenario's ``min_success_probability``,
+        ``failure_margins``, ``laplace`` and ``failure_cost_s``."""
+        return self.predictor(float(settings.get("min_success_probability", 0.5)), settings.get("failure_margins"),
+                              bool(settings.get("laplace", False)), float(settings.get("failure_cost_s", 0.0)))
+
 
 def confusion_table(observed_success: np.ndarray, predicted_success: np.ndarray) -> pd.DataFrame:
     """Table II: percentages of all test episodes, rows predicted, columns observed."""

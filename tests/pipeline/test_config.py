@@ -81,3 +81,13 @@ def test_an_action_may_name_its_own_failure_classifier():
     specs = action_specs(compose_config(["robot=pioneer"]))
     assert specs["goto_pose_near_ball"].classifier["_target_"] == "sklearn.ensemble.RandomForestClassifier"
     assert specs["approach_ball"].classifier is None  # the run's classifier: the paper's decision tree
+
+
+@pytest.mark.parametrize("override,message", [
+    ("scenario.first_episode=-1", "scenario.first_episode must be >= 0"),
+    ("scenario.failure_cost_s=-30", "scenario.failure_cost_s must be >= 0"),
+    ("scenario.subgoal.min_success_probability=high", "scenario.subgoal.min_success_probability must be a number"),
+])
+def test_bad_assertion_settings_are_named(override, message):
+    with pytest.raises(ConfigError, match=message.replace(".", r"\.")):
+        check_config(compose_config(["robot=pioneer", "scenario=soccer_ball_approach", override]))

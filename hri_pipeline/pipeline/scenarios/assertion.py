@@ -4,7 +4,7 @@ asserted, subgoal refinement where it lies."""
 
 from __future__ import annotations
 
-from typing import Any, Mapping, Sequence
+from typing import Sequence
 
 import numpy as np
 import pandas as pd
@@ -14,7 +14,7 @@ from hri_pipeline.pipeline import assertion_plots
 from hri_pipeline.pipeline.assertion import SubgoalSpec, assert_subgoals
 from hri_pipeline.pipeline.context import RunContext
 from hri_pipeline.pipeline.evaluation import EpisodeJob, ExecutionSetup, outcomes_table, run_parallel
-from hri_pipeline.pipeline.failure_models import SuccessPredictor, TrainedClassifier, ensure_failure_model
+from hri_pipeline.pipeline.failure_models import TrainedClassifier, ensure_failure_model
 from hri_pipeline.pipeline.collection import CollectionSpec, draw_episode
 from hri_pipeline.pipeline.sampling import Distribution, episode_rng, parse_sampler
 from hri_pipeline.pipeline.scenarios.refinement import predictors_for
@@ -48,15 +48,17 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
     skill_class = get_class(action.collection.skill["_target_"])
     subgoal_params = get_class(ctx.action(spec.skill).collection.skill["_target_"]).parameter_names
     distributions = parse_sampler(action.collection.sampler, tuple(skill_class.parameter_names))
-    episodes = _draw_episodes(ctx, action.collection, distributions, int(s["n_episodes"]))
-    validity = {action.name: _guard(failure, s)}
+    first = int(s.get("first_episode", 0))  # another block of episodes: a validation set
+    ids = range(first, first + int(s["n_episodes"]))
+    episodes = _draw_episodes(ctx, action.collection, distributions, ids)
+    validity = {action.name: failure.guard(s)}
     if leg is not None:
-        validity[spec.skill] = _guard(leg, {"laplace": s.get("laplace", False), **s["subgoal"]})
-    jobs, asserted = [], []
-    for i, params in enumerate(episodes):
+        validity[spec.skill] = leg.guard({"laplace": s.get("laplace", False), **s["subgoal"]})
+    jobs, asserted = [], {}
+    for i, params in zip(ids, episodes):
         plain = bound_plan(action.name, params, skill_class.parameter_names)
         plan, failing = assert_subgoals(plain, validity, spec, subgoal_params)
-        asserted.append(bool(failing))
+        asserted[i] = bool(failing)
         setup = (action.name, params)
         jobs.append(EpisodeJob(i, plain, "baseline", {}, setup))  # the plain approach, no free parameters
         jobs.append(EpisodeJob(i, plan, "refined", None, setup))  # asserted subgoals refined
@@ -73,17 +75,18 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
     names = {"baseline": "without_assertion", "refined": "with_assertion"}
     results = [(e, names[m], o) for e, m, o in results]
     table = outcomes_table(results)
-    table["asserted"] = table["episode"].map(dict(enumerate(asserted)))
+    table["asserted"] = table["episode"].map(asserted)
     wide = table.pivot(index="episode", columns="mode", values="success").astype(bool)
     durations = table.pivot(index="episode", columns="mode", values="duration_s")
     both = wide["without_assertion"] & wide["with_assertion"]
     summary = {
         "assertion/n_episodes": len(episodes),
-        "assertion/predicted_fail_rate": float(np.mean(asserted)),
+        "assertion/predicted_fail_rate": float(np.mean(list(asserted.values()))),
         "assertion/success_without": float(wide["without_assertion"].mean()),
         "assertion/success_with": float(wide["with_assertion"].mean()),
         "assertion/relaxed_rate": float(table.loc[table["mode"] == "with_assertion", "relaxations"].gt(0).mean()),
-        "assertion/success_with_when_asserted": float(wide["with_assertion"][np.array(asserted)].mean()) if any(asserted) else float("nan"),
+        "assertion/success_with_when_asserted": float(wide["with_assertion"][wide.index.map(asserted).to_numpy(bool)].mean())
+        if any(asserted.values()) else float("nan"),
         "assertion/mean_duration_without_s": float(durations["without_assertion"][wide["without_assertion"]].mean()),
         "assertion/mean_duration_with_s": float(durations["with_assertion"][wide["with_assertion"]].mean()),
         "assertion/mean_duration_both_succeeded_without_s": float(durations["without_assertion"][both].mean()),
@@ -98,27 +101,20 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
                             "paper": s.get("paper", "")}])
     ctx.tracker.log_table(report, "tables/assertion.csv")
     print(f"\nSubgoal assertion ({ctx.scenario}, simulated):\n{report.to_string(index=False)}")
-    shown = [i for i, a in enumerate(asserted) if a][: int(s.get("figures", {}).get("n_approaches", 3))]
-    figure = assertion_plots.approaches_figure(execution, [jobs[2 * i + 1] for i in shown], ctx.world)
+    shown = [i for i, a in asserted.items() if a][: int(s.get("figures", {}).get("n_approaches", 3))]
+    figure = assertion_plots.approaches_figure(execution, [j for j in jobs if j.mode == "refined" and j.episode in shown], ctx.world)
     ctx.tracker.log_figure(figure, "figures/asserted_approaches.png")
     assertion_plots.close(figure)
 
 
-def _draw_episodes(ctx: RunContext, collection: CollectionSpec, distributions: tuple[Distribution, ...], n: int) -> list[dict[str, float]]:
+def _draw_episodes(ctx: RunContext, collection: CollectionSpec, distributions: tuple[Distribution, ...], ids: range) -> list[dict[str, float]]:
     """The evaluation's random approaches, drawn as the training ones (valid starts only)."""
     world = instantiate(dict(ctx.world), _convert_="all")
     skill = instantiate(dict(collection.skill), _convert_="all")
     try:
-        return [draw_episode(skill, world, distributions, episode_rng(ctx.seed, "eval", i)) for i in range(n)]
+        return [draw_episode(skill, world, distributions, episode_rng(ctx.seed, "eval", i)) for i in ids]
     finally:
         world.close()
-
-
-def _guard(trained: TrainedClassifier, settings: Mapping[str, Any]) -> SuccessPredictor:
-    """The success check refinement uses: certainty, margins, Laplace and the price of a
-    failure from ``settings``."""
-    return trained.predictor(float(settings.get("min_success_probability", 0.5)), settings.get("failure_margins"),
-                             bool(settings.get("laplace", False)), float(settings.get("failure_cost_s", 0.0)))
 
 
 def _trained_failure_model(ctx: RunContext, action: str, prefix: str) -> TrainedClassifier:

@@ -57,16 +57,10 @@ def predictors_for(ctx: RunContext, skills: Sequence[str]) -> dict[str, Any]:
     return out
 
 
-def failure_validity(
-    ctx: RunContext, mapping: Mapping[str, str], min_probability: float = 0.5,
-    margins: Mapping[str, float] | None = None, laplace: bool = False,
-) -> dict[str, Any]:
-    """Skill -> success predictor of the action whose failure model guards it (robust to the
-    start-state ``margins``); refinement treats predicted failures as INVALID."""
-    return {
-        skill: ensure_failure_model(ctx, ctx.action(action)).predictor(min_probability, margins, laplace)
-        for skill, action in mapping.items()
-    }
+def failure_validity(ctx: RunContext, mapping: Mapping[str, str], settings: Mapping[str, Any]) -> dict[str, Any]:
+    """Skill -> success check of the action whose failure model guards it (``settings``: see
+    ``TrainedClassifier.guard``); refinement treats predicted failures as INVALID."""
+    return {skill: ensure_failure_model(ctx, ctx.action(action)).guard(settings) for skill, action in mapping.items()}
 
 
 def scenario_optimizer(ctx: RunContext) -> dict[str, Any]:
@@ -118,8 +112,7 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
         skills={name: ctx.action(name).collection.skill for name in skills},
         optimizer=scenario_optimizer(ctx),
         predictors=predictors,
-        validity=failure_validity(ctx, s.get("failure_models") or {}, float(s.get("min_success_probability", 0.5)),
-                                  s.get("failure_margins") or {}, bool(s.get("laplace", False))),
+        validity=failure_validity(ctx, s.get("failure_models") or {}, s),
         seed=ctx.seed,
     )
     base_mode, refined_mode = str(s.get("baseline_mode", "greedy")), str(s.get("refined_mode", "refined"))
