@@ -24,6 +24,7 @@ import numpy as np
 import pybullet as p
 import pybullet_data
 from pybullet_utils.bullet_client import BulletClient
+from hri_pipeline.sim.world import new_client
 
 ARM_URDF = "xarm/xarm6_robot.urdf"
 ARM_JOINTS = ("joint1", "joint2", "joint3", "joint4", "joint5", "joint6")
@@ -131,7 +132,7 @@ class B21Kinematics:
     """Inverse kinematics of the arm in the base frame, on a private kinematic copy."""
 
     def __init__(self, geometry: B21Geometry) -> None:
-        self.client = BulletClient(connection_mode=p.DIRECT)
+        self.client = new_client()
         self.body = load_b21(self.client, geometry, fixed_base=True)
         index = joint_index_map(self.client, self.body)
         self.joints = [index[n] for n in ARM_JOINTS]

@@ -47,6 +47,12 @@ def _native_stdout_silenced() -> Iterator[None]:
         os.close(saved)
 
 
+def new_client(gui: bool = False) -> BulletClient:
+    """A physics client of its own (DIRECT, or GUI), connected quietly."""
+    with _native_stdout_silenced():
+        return BulletClient(connection_mode=p.GUI if gui else p.DIRECT)
+
+
 class SimWorld:
     """Owns one pybullet client, steps physics at ``physics_hz`` and control at ``control_hz``."""
 
@@ -65,8 +71,7 @@ class SimWorld:
         self.physics_hz = float(physics_hz)
         self.control_hz = float(control_hz)
         self.substeps_per_control = int(round(substeps))
-        with _native_stdout_silenced():
-            self.client = BulletClient(connection_mode=p.GUI if gui else p.DIRECT)
+        self.client = new_client(gui)
         self.client.setAdditionalSearchPath(pybullet_data.getDataPath())
         self.client.setPhysicsEngineParameter(
             fixedTimeStep=self.dt_physics_s, deterministicOverlappingPairs=1
