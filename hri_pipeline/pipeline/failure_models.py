@@ -42,13 +42,16 @@ class SuccessPredictor:
     """What a failure costs (s): ``assess`` prices a point at (1 - success probability) times
     this, so refinement weighs a faster but riskier subgoal against a safer one."""
 
-    def relaxed(self) -> "SuccessPredictor | None":
+    def relaxed(self, step: float = 0.1) -> "SuccessPredictor | None":
         """The next weaker check, for when no candidate passes this one: first without the
-        margins, then the classifier's plain verdict; None once it is plain."""
+        margins, then ``step`` less sure at a time down to the classifier's plain verdict
+        (which also drops the Laplace correction); None once it is plain."""
         if self.margins:
             return replace(self, margins={})
-        if self.min_probability > 0.5 or self.laplace:
-            return replace(self, min_probability=0.5, laplace=False)
+        if self.min_probability > 0.5 + 1e-9:
+            return replace(self, min_probability=max(0.5, self.min_probability - step))
+        if self.laplace:
+            return replace(self, laplace=False)
         return None
 
     def __call__(self, columns: Mapping[str, np.ndarray]) -> np.ndarray:

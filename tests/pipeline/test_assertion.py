@@ -166,8 +166,11 @@ def test_success_predictor_relaxes_margins_then_certainty():
     strict = SuccessPredictor(model, RawFeatures(["x"]), 0.9, {"x": 0.1}, laplace=True)
     no_margins = strict.relaxed()
     assert no_margins.margins == {} and no_margins.min_probability == 0.9 and no_margins.laplace
-    plain = no_margins.relaxed()
-    assert plain.min_probability == 0.5 and not plain.laplace and plain.relaxed() is None
+    ladder = [no_margins]
+    while (weaker := ladder[-1].relaxed()) is not None:
+        ladder.append(weaker)
+    assert [round(c.min_probability, 2) for c in ladder] == [0.9, 0.8, 0.7, 0.6, 0.5, 0.5]
+    assert ladder[-2].laplace and not ladder[-1].laplace
 
 
 def test_forest_laplace_averages_its_trees_corrected_leaf_shares():
