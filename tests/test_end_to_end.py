@@ -7,6 +7,14 @@ from hri_pipeline.pipeline.runner import main
 from tests.conftest import compose_config
 
 
+def scenario_table(tmp_path, scenario, artifact):
+    """The (first) run of ``scenario`` in the test's MLflow store and a table it logged."""
+    client = mlflow.MlflowClient(f"sqlite:///{tmp_path / 'mlflow.db'}")
+    run = client.search_runs([client.get_experiment_by_name("hri_pipeline").experiment_id],
+                             filter_string=f"tags.scenario = '{scenario}'")[0]
+    return run, pd.read_csv(client.download_artifacts(run.info.run_id, artifact, str(tmp_path / scenario)))
+
+
 def test_action_models_run_then_reuse(tmp_path, tracking_overrides, capsys):
     overrides = tracking_overrides + [
         "robot=pioneer",
@@ -94,10 +102,7 @@ def test_ball_approach_with_assertion_runs_end_to_end(tmp_path, tracking_overrid
     out = capsys.readouterr().out
     assert "failure model of approach_ball" in out and "failure model of goto_pose_near_ball" in out
     assert "Subgoal assertion" in out
-    client = mlflow.MlflowClient(f"sqlite:///{tmp_path / 'mlflow.db'}")
-    run = client.search_runs([client.get_experiment_by_name("hri_pipeline").experiment_id],
-                             filter_string="tags.scenario = 'soccer_ball_approach'")[0]
-    table = pd.read_csv(client.download_artifacts(run.info.run_id, "tables/approaches.csv", str(tmp_path / "a")))
+    _, table = scenario_table(tmp_path, "soccer_ball_approach", "tables/approaches.csv")
     assert sorted(table["mode"].unique()) == ["with_assertion", "without_assertion"]
     assert len(table) == 16
     asserted = table[(table["mode"] == "with_assertion") & table["asserted"]]
@@ -127,10 +132,7 @@ def test_soccer_refinement_runs_end_to_end(tmp_path, tracking_overrides, capsys)
     assert main(compose_config(overrides)) == 0
     out = capsys.readouterr().out
     assert "Causal links" in out and "Table III (soccer_approach_dribble" in out
-    client = mlflow.MlflowClient(f"sqlite:///{tmp_path / 'mlflow.db'}")
-    run = client.search_runs([client.get_experiment_by_name("hri_pipeline").experiment_id],
-                             filter_string="tags.scenario = 'soccer_approach_dribble'")[0]
-    table = pd.read_csv(client.download_artifacts(run.info.run_id, "tables/episodes.csv", str(tmp_path / "e")))
+    run, table = scenario_table(tmp_path, "soccer_approach_dribble", "tables/episodes.csv")
     assert sorted(table["mode"].unique()) == ["greedy", "refined"] and len(table) == 8
     assert table["free.pos2.phi"].between(-3.15, 3.15).all()
     metrics = run.data.metrics

@@ -15,7 +15,7 @@ import os
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Mapping
+from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 import pandas as pd
@@ -102,6 +102,18 @@ def draw_episode(skill: Any, world: Any, distributions: tuple[Distribution, ...]
         if not hasattr(skill, "start_is_valid") or skill.start_is_valid(world):
             return params
     raise RuntimeError(f"sampler of {skill.name!r}: no valid start in {MAX_DRAWS} draws (is the ball always inside the robot?)")
+
+
+def draw_episodes(spec: CollectionSpec, split: str, ids: Sequence[int]) -> list[dict[str, float]]:
+    """The task contexts of episodes ``ids`` of ``split``, drawn as collection draws them
+    (valid starts only), without running them: e.g. the evaluation's random approaches."""
+    world = instantiate(dict(spec.world), _convert_="all")
+    skill = instantiate(dict(spec.skill), _convert_="all")
+    distributions = parse_sampler(spec.sampler, tuple(skill.parameter_names))
+    try:
+        return [draw_episode(skill, world, distributions, episode_rng(spec.seed, split, i)) for i in ids]
+    finally:
+        world.close()
 
 
 class ChunkStore:

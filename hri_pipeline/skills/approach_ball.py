@@ -38,29 +38,6 @@ def robot_goal_behind_ball(
     )
 
 
-def place_robot_and_ball(world: SoccerWorld, params: Mapping[str, float], ball: tuple[float, float]) -> None:
-    """A fresh episode with the ball at ``ball`` and the robot at the start in ``params``."""
-    world.reset_episode()
-    world.set_ball(*ball)
-    world.set_robot_state(params["x"], params["y"], params["phi"], params["v"])
-
-
-def drive_minding_ball(
-    world: SoccerWorld, goto_pose: GotoPose, goal: State, rng: np.random.Generator, record_trajectory: bool
-) -> Outcome:
-    """goto_pose's controller towards ``goal``; touching the ball fails with ``collision``."""
-    return run_pose_episode(
-        world,
-        goto_pose.controller,
-        goal,
-        rng,
-        goto_pose.timeout_s,
-        record_trajectory,
-        failure_check=lambda _world, touched: FAILURE_COLLISION if touched else None,
-        watch_ball=True,
-    )
-
-
 class ApproachBall:
     """goto_pose towards the ball, with collision detection."""
 
@@ -90,7 +67,9 @@ class ApproachBall:
 
     def reset_to(self, world: SoccerWorld, params: Mapping[str, float]) -> None:
         check_params(self, params)
-        place_robot_and_ball(world, params, self.ball(params))
+        world.reset_episode()
+        world.set_ball(*self.ball(params))
+        world.set_robot_state(params["x"], params["y"], params["phi"], params["v"])
 
     def start_is_valid(self, world: SoccerWorld) -> bool:
         """After ``reset_to``: a start with the ball inside the robot is no state to start from
@@ -105,7 +84,16 @@ class ApproachBall:
         record_trajectory: bool = False,
     ) -> Outcome:
         check_params(self, params)
-        outcome = drive_minding_ball(world, self.goto_pose, self.robot_goal(world, params), rng, record_trajectory)
+        outcome = run_pose_episode(
+            world,
+            self.goto_pose.controller,
+            self.robot_goal(world, params),
+            rng,
+            self.goto_pose.timeout_s,
+            record_trajectory,
+            failure_check=lambda _world, touched: FAILURE_COLLISION if touched else None,
+            watch_ball=True,
+        )
         return self.checked_arrival(world, outcome)
 
     def checked_arrival(self, world: SoccerWorld, outcome: Outcome) -> Outcome:

@@ -8,15 +8,14 @@ from typing import Sequence
 
 import numpy as np
 import pandas as pd
-from hydra.utils import get_class, instantiate
+from hydra.utils import get_class
 
 from hri_pipeline.pipeline import assertion_plots
 from hri_pipeline.pipeline.assertion import SubgoalSpec, assert_subgoals
 from hri_pipeline.pipeline.context import RunContext
 from hri_pipeline.pipeline.evaluation import EpisodeJob, ExecutionSetup, outcomes_table, run_parallel
 from hri_pipeline.pipeline.failure_models import TrainedClassifier, ensure_failure_model
-from hri_pipeline.pipeline.collection import CollectionSpec, draw_episode
-from hri_pipeline.pipeline.sampling import Distribution, episode_rng, parse_sampler
+from hri_pipeline.pipeline.collection import draw_episodes
 from hri_pipeline.pipeline.scenarios.refinement import predictors_for
 from hri_pipeline.planning import InstantiatedPlan, InstantiatedStep, StepParameter
 
@@ -41,16 +40,14 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
     failure = _trained_failure_model(ctx, action.name, "failure")
     leg_name = s["subgoal"].get("failure_model")  # the leg to the subgoal must succeed too
     leg = _trained_failure_model(ctx, str(leg_name), "leg_failure") if leg_name else None
-    metrics = {k: v for k, v in failure.metrics.items() if k.startswith("failure/")}
     if "evaluate" not in stages:
         return
     spec = subgoal_spec(ctx)
     skill_class = get_class(action.collection.skill["_target_"])
     subgoal_params = get_class(ctx.action(spec.skill).collection.skill["_target_"]).parameter_names
-    distributions = parse_sampler(action.collection.sampler, tuple(skill_class.parameter_names))
     first = int(s.get("first_episode", 0))  # another block of episodes: a validation set
     ids = range(first, first + int(s["n_episodes"]))
-    episodes = _draw_episodes(ctx, action.collection, distributions, ids)
+    episodes = draw_episodes(action.collection, "eval", ids)
     validity = {action.name: failure.guard(s)}
     if leg is not None:
         validity[spec.skill] = leg.guard({"laplace": s.get("laplace", False), **s["subgoal"]})
@@ -97,7 +94,7 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
     report = pd.DataFrame([{"n": len(episodes), "predicted_fail_pct": round(100 * summary["assertion/predicted_fail_rate"], 1),
                             "success_without_pct": round(100 * summary["assertion/success_without"], 1),
                             "success_with_pct": round(100 * summary["assertion/success_with"], 1),
-                            "failure_model_accuracy_pct": round(100 * metrics["failure/accuracy"], 1),
+                            "failure_model_accuracy_pct": round(100 * failure.metrics["failure/accuracy"], 1),
                             "paper": s.get("paper", "")}])
     ctx.tracker.log_table(report, "tables/assertion.csv")
     print(f"\nSubgoal assertion ({ctx.scenario}, simulated):\n{report.to_string(index=False)}")
@@ -105,16 +102,6 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
     figure = assertion_plots.approaches_figure(execution, [j for j in jobs if j.mode == "refined" and j.episode in shown], ctx.world)
     ctx.tracker.log_figure(figure, "figures/asserted_approaches.png")
     assertion_plots.close(figure)
-
-
-def _draw_episodes(ctx: RunContext, collection: CollectionSpec, distributions: tuple[Distribution, ...], ids: range) -> list[dict[str, float]]:
-    """The evaluation's random approaches, drawn as the training ones (valid starts only)."""
-    world = instantiate(dict(ctx.world), _convert_="all")
-    skill = instantiate(dict(collection.skill), _convert_="all")
-    try:
-        return [draw_episode(skill, world, distributions, episode_rng(ctx.seed, "eval", i)) for i in ids]
-    finally:
-        world.close()
 
 
 def _trained_failure_model(ctx: RunContext, action: str, prefix: str) -> TrainedClassifier:
