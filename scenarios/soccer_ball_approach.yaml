@@ -27,6 +27,18 @@ subgoal:
     y: [-2.5, 2.5]
     v: [0.0, 0.05]             # (nearly) stop there: a moving start carries its turn rate, which the model cannot see
   near: {x: [x_g, 2.0], y: [y_g, 2.0]}   # ... and within 2 m of the ball: the leg model learned goals there
+leg_subgoal:                   # no subgoal lets the leg pass (a start next to the ball: every leg towards a good
+  skill: goto_pose_near_ball   # subgoal touches it): one more subgoal before the leg, which may face any way
+  goal_parameters: [x_g, y_g, phi_g, v_g]
+  start_parameters: [x, y, phi, v]
+  context: {ball_x: ball_x, ball_y: ball_y}   # the same ball, as the leg sees it
+  ranges:
+    x: [-4.5, 4.5]
+    y: [-2.5, 2.5]
+    phi: [-3.14159, 3.14159]
+    v: [0.0, 0.05]
+  near: {x: [ball_x, 2.0], y: [ball_y, 2.0]}
+  max_extra: 1
 models:                        # duration predictors for refining the subgoal
   approach_ball:
     action: goto_pose

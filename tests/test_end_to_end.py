@@ -112,6 +112,10 @@ def test_ball_approach_with_assertion_runs_end_to_end(tmp_path, tracking_overrid
     # the leg to the subgoal ran first; the subgoal faces the approach heading (not free)
     assert asserted["step0_goto_pose_near_ball_observed_s"].notna().all()
     assert "free.subgoal0.x" in table.columns and "free.subgoal0.phi" not in table.columns
+    assert (table.loc[table["mode"] == "without_assertion", "subgoals"] == 0).all()
+    assert (asserted["subgoals"] >= 1).all()  # one, or two where no subgoal lets the leg pass
+    done = asserted[asserted["success"]]
+    assert (done["n_steps"] == done["subgoals"] + 1).all()  # every subgoal's leg ran, then the approach
 
 
 def test_soccer_refinement_runs_end_to_end(tmp_path, tracking_overrides, capsys):

@@ -5,12 +5,17 @@ The inserted step runs ``subgoal_skill`` (``goto_pose``) from the failing step's
 free subgoal; the failing step then starts at that subgoal. Subgoal refinement later chooses
 the subgoal, with the failing step's duration INVALID wherever its failure model still
 predicts failure (the ``validity`` of the refinement objective).
+
+The inserted leg may have a failure model of its own (``goto_pose`` must not push the ball it
+is about to approach). When no subgoal lets both the leg and the failing step pass (a start
+right next to the ball, from which every leg towards a good subgoal touches it), the same
+rule applies to the leg: a ``LegAssertion`` inserts one more subgoal before it.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
-from typing import Mapping, Sequence
+from typing import Callable, Mapping, Sequence
 
 import numpy as np
 
@@ -53,6 +58,19 @@ class SubgoalSpec:
             raise KeyError(f"assertion.ranges has no range for subgoal parameters {missing}")
 
 
+@dataclass(frozen=True)
+class LegAssertion:
+    """Subgoals before an inserted leg that cannot pass: ``feasible(plan, step)`` says whether
+    the free parameters of ``step`` (the leg) and the next can be chosen so that every failure
+    check passes; while not, up to ``max_extra`` times, ``spec`` inserts a subgoal before the
+    leg (its skill's parameters are ``parameters``)."""
+
+    spec: SubgoalSpec
+    parameters: tuple[str, ...]
+    feasible: Callable[[InstantiatedPlan, int], bool]
+    max_extra: int = 1
+
+
 def predicted_to_fail(plan: InstantiatedPlan, step: int, failure: Validity, values: np.ndarray) -> bool:
     """The failure model's verdict on ``step`` with the free parameters at ``values``."""
     columns = {k: np.asarray(v)[None] if np.ndim(v) == 0 else v for k, v in plan.parameters_for_batch(values[None, :])[step].items()}
@@ -62,7 +80,7 @@ def predicted_to_fail(plan: InstantiatedPlan, step: int, failure: Validity, valu
 def insert_subgoal(plan: InstantiatedPlan, step: int, spec: SubgoalSpec, skill_parameters: Sequence[str]) -> InstantiatedPlan:
     """A new plan with ``spec.skill`` inserted before ``step`` (which then starts at the subgoal)."""
     failing = plan.steps[step]
-    prefix = f"subgoal{step}"
+    prefix = _unused_prefix(plan, f"subgoal{step}")
     of_failing = {p.name: p for p in failing.parameters}
     free_names = [p for p in spec.start_parameters if p not in spec.aligned]
     free = tuple(FreeParameter(f"{prefix}.{p}", *_subgoal_range(spec, p, of_failing)) for p in free_names)
@@ -94,6 +112,16 @@ def insert_subgoal(plan: InstantiatedPlan, step: int, spec: SubgoalSpec, skill_p
     return InstantiatedPlan(plan.steps[:step] + (inserted, moved) + later, plan.free_parameters + free, plan.causal_links)
 
 
+def _unused_prefix(plan: InstantiatedPlan, prefix: str) -> str:
+    """``prefix``, or ``prefix_1``, ``prefix_2``, ... for further subgoals before the same step."""
+    taken = {name.split(".", 1)[0] for name in plan.free_names}
+    n, name = 0, prefix
+    while name in taken:
+        n += 1
+        name = f"{prefix}_{n}"
+    return name
+
+
 def _subgoal_range(spec: SubgoalSpec, p: str, of_failing: Mapping[str, StepParameter]) -> tuple[float, float]:
     """``spec.ranges[p]``, narrowed to ``spec.near[p]`` around the failing step's parameter."""
     low, high = map(float, spec.ranges[p])
@@ -115,14 +143,24 @@ def assert_subgoals(
     spec: SubgoalSpec,
     skill_parameters: Sequence[str],
     values: np.ndarray | None = None,
+    leg: LegAssertion | None = None,
 ) -> tuple[InstantiatedPlan, tuple[int, ...]]:
     """Insert a subgoal before every step whose failure model predicts failure; free
-    parameters are judged at ``values`` (default: the middle of their ranges). Steps of skills
-    without a failure model pass through unchanged. Returns the plan and the asserted steps
-    (indices in the original plan)."""
+    parameters are judged at ``values`` (default: the middle of their ranges). With ``leg``,
+    an inserted leg that cannot pass gets subgoals before it too. Steps of skills without a
+    failure model pass through unchanged. Returns the plan and the asserted steps (indices in
+    the original plan)."""
     low, high = plan.bounds
     x = (low + high) / 2.0 if values is None else np.asarray(values, dtype=float)
     failing = [k for k, s in enumerate(plan.steps) if s.skill in failure and predicted_to_fail(plan, k, failure[s.skill], x)]
-    for offset, k in enumerate(failing):
-        plan = insert_subgoal(plan, k + offset, spec, skill_parameters)
+    inserted = 0
+    for k in failing:
+        at = k + inserted
+        plan = insert_subgoal(plan, at, spec, skill_parameters)
+        inserted += 1
+        for _ in range(leg.max_extra if leg is not None else 0):
+            if leg.feasible(plan, at):
+                break
+            plan = insert_subgoal(plan, at, leg.spec, leg.parameters)
+            inserted += 1
     return plan, tuple(failing)

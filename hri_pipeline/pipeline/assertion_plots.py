@@ -25,8 +25,7 @@ def approaches_figure(setup: ExecutionSetup, jobs: Sequence[EpisodeJob], world: 
                 axis.plot(trajectory[:, 1], trajectory[:, 2], color=colour, lw=1.2)
         axis.plot(params["x"], params["y"], "o", color=colour, ms=5)
         axis.add_patch(plt.Circle((params["x_g"], params["y_g"]), 0.11, color="orange", zorder=3))
-        sub = {k.split(".", 1)[1]: v for k, v in outcome.free_values.items() if k.startswith("subgoal")}
-        if sub:
+        for sub in subgoals(outcome.free_values).values():
             heading = sub.get("phi", params["phi_g"])  # an aligned subgoal faces the approach heading
             axis.arrow(sub["x"], sub["y"], 0.3 * np.cos(heading), 0.3 * np.sin(heading), width=0.03, color=colour)
         axis.plot([], [], color=colour, label=f"episode {episode}: {'success' if outcome.success else outcome.steps[-1].failure}")
@@ -36,6 +35,16 @@ def approaches_figure(setup: ExecutionSetup, jobs: Sequence[EpisodeJob], world: 
     axis.set_title("asserted subgoals (arrows), start (dots), ball (orange)", fontsize=10)
     figure.tight_layout()
     return figure
+
+
+def subgoals(free_values: dict[str, float]) -> dict[str, dict[str, float]]:
+    """The chosen subgoals by name (``subgoal0``, ``subgoal0_1``, ...): their free values."""
+    grouped: dict[str, dict[str, float]] = {}
+    for name, value in free_values.items():
+        prefix, _, parameter = name.partition(".")
+        if prefix.startswith("subgoal"):
+            grouped.setdefault(prefix, {})[parameter] = value
+    return grouped
 
 
 def close(figure) -> None:

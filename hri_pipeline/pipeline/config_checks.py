@@ -65,6 +65,7 @@ RULES = (
     Rule("scenario.subgoal.failure_cost_s", float, 0),
     Rule("scenario.min_success_probability", float, 0),
     Rule("scenario.subgoal.min_success_probability", float, 0),
+    Rule("scenario.leg_subgoal.max_extra", int, 0),
 )
 
 

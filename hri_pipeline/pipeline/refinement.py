@@ -145,6 +145,40 @@ def relevant_free(plan: InstantiatedPlan, steps: Sequence[int]) -> set[str]:
     return {name for k in steps for name in plan.steps[k].free.values()}
 
 
+@dataclass(frozen=True)
+class StepProblem:
+    """What refinement optimises at one step: the objective, and the box of the wanted free
+    parameters (the others held at their ``mid``)."""
+
+    objective: ChainObjective
+    bounds: Bounds
+    mid: np.ndarray
+    wanted: set[str]
+
+
+def step_problem(
+    plan: InstantiatedPlan,
+    predictors: Mapping[str, Predictor],
+    step: int,
+    mode: str,
+    fixed: Mapping[str, float],
+    start_override: Mapping[str, float] | None = None,
+    validity: Mapping[str, Validity] | None = None,
+) -> StepProblem:
+    """The free parameters that matter for the window of ``step``, and their objective; other
+    free parameters keep the midpoint of their range (they are refined when their own step
+    comes), executed ones stay ``fixed``."""
+    steps = window(mode, step, len(plan.steps))
+    bounds = bounds_with_fixed(plan, fixed)
+    wanted = relevant_free(plan, steps) - set(fixed)
+    constrained = tuple(k for k, s in enumerate(plan.steps) if k >= step and set(s.free.values()) & wanted)
+    objective = ChainObjective(plan, predictors, steps, {step: dict(start_override or {})}, dict(validity or {}), constrained)
+    mid = (bounds.low + bounds.high) / 2.0
+    low = np.where([n in wanted for n in plan.free_names], bounds.low, mid)
+    high = np.where([n in wanted for n in plan.free_names], bounds.high, mid)
+    return StepProblem(objective, Bounds(low, high, plan.free_names), mid, wanted)
+
+
 def refine_step(
     plan: InstantiatedPlan,
     predictors: Mapping[str, Predictor],
@@ -156,27 +190,36 @@ def refine_step(
     start_override: Mapping[str, float] | None = None,
     validity: Mapping[str, Validity] | None = None,
 ) -> Refinement:
-    """Optimise the free parameters that matter for the window of ``step``; others keep the
-    midpoint of their range (they are refined when their own step comes)."""
-    steps = window(mode, step, len(plan.steps))
-    bounds = bounds_with_fixed(plan, fixed)
-    wanted = relevant_free(plan, steps) - set(fixed)
-    constrained = tuple(k for k, s in enumerate(plan.steps) if k >= step and set(s.free.values()) & wanted)
-    objective = ChainObjective(plan, predictors, steps, {step: dict(start_override or {})}, dict(validity or {}), constrained)
-    mid = (bounds.low + bounds.high) / 2.0
-    if not wanted:
-        return Refinement(step, mode, mid, objective.per_step(mid[None, :])[0], 0.0, None)
-    low = np.where([n in wanted for n in plan.free_names], bounds.low, mid)
-    high = np.where([n in wanted for n in plan.free_names], bounds.high, mid)
+    """Optimise the free parameters that matter for the window of ``step`` (``step_problem``)."""
+    problem = step_problem(plan, predictors, step, mode, fixed, start_override, validity)
+    objective = problem.objective
+    if not problem.wanted:
+        return Refinement(step, mode, problem.mid, objective.per_step(problem.mid[None, :])[0], 0.0, None)
     started = time.perf_counter()
-    result = optimizer.minimize(objective, Bounds(low, high, plan.free_names), rng)
+    result = optimizer.minimize(objective, problem.bounds, rng)
     relaxations = 0
     while not result.valid and (weaker := relaxed(objective.validity)) is not None:
         # no candidate passes the failure models: rather than run an arbitrary point, ask less
         # of them (e.g. drop the margins, then the certainty) and take the best of what passes
         objective = replace(objective, validity=weaker)
-        result = optimizer.minimize(objective, Bounds(low, high, plan.free_names), rng)
+        result = optimizer.minimize(objective, problem.bounds, rng)
         relaxations += 1
     wall = time.perf_counter() - started
     values = np.asarray(result.x, dtype=float)
     return Refinement(step, mode, values, objective.per_step(values[None, :])[0], wall, result, relaxations)
+
+
+def has_valid_choice(
+    plan: InstantiatedPlan,
+    predictors: Mapping[str, Predictor],
+    step: int,
+    optimizer: Any,
+    rng: np.random.Generator,
+    validity: Mapping[str, Validity],
+) -> bool:
+    """Whether the optimiser finds free parameters for ``step`` and the next (the refined
+    window) that pass every failure check, without relaxing them."""
+    problem = step_problem(plan, predictors, step, "refined", {}, None, validity)
+    if not problem.wanted:
+        return bool(np.isfinite(problem.objective.per_step(problem.mid[None, :])).all())
+    return bool(optimizer.minimize(problem.objective, problem.bounds, rng).valid)

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from hri_pipeline.optimization import GridOptimizer
-from hri_pipeline.pipeline.assertion import SubgoalSpec, assert_subgoals
-from hri_pipeline.pipeline.refinement import refine_step
+from hri_pipeline.pipeline.assertion import LegAssertion, SubgoalSpec, assert_subgoals
+from hri_pipeline.pipeline.refinement import has_valid_choice, refine_step
 from hri_pipeline.planning import InstantiatedPlan, InstantiatedStep, StepParameter
 
 POSE = ("x", "y", "phi", "v", "x_g", "y_g", "phi_g", "v_g")
@@ -223,3 +223,48 @@ def test_subgoal_kept_near_a_parameter_of_the_failing_step():
                       near={"x": ("x_g", 1.0)})  # no x in [8.5, 9.5] is within 1 m of the ball at 0
     with pytest.raises(ValueError, match="no subgoal x within"):
         assert_subgoals(approach(2.0), FAILURE, far, POSE)
+
+
+def nested_setup():
+    """A start at x = 2 from which every leg towards the approach's region touches the ball,
+    but a leg sideways (to y >= 1) is clear; the approach succeeds from behind and on its line."""
+    spec = SubgoalSpec("goto_pose_near_ball", SPEC.goal_parameters, SPEC.start_parameters, SPEC.ranges,
+                       {"ball_x": "x_g", "ball_y": "y_g"})
+    leg_spec = SubgoalSpec("goto_pose_near_ball", SPEC.goal_parameters, SPEC.start_parameters, SPEC.ranges,
+                           {"ball_x": "ball_x", "ball_y": "ball_y"})
+    validity = {
+        "approach_ball": lambda c: succeeds_from_behind(c) & (np.abs(np.asarray(c["y"])) < 0.5),
+        "goto_pose_near_ball": lambda c: (np.asarray(c["x"]) <= 1.5) | (np.asarray(c["y_g"]) >= 1.0),
+    }
+    distance = lambda c: np.hypot(c["x_g"] - c["x"], c["y_g"] - c["y"])  # noqa: E731
+    predictors = {"goto_pose_near_ball": distance, "approach_ball": distance}
+    optimizer = GridOptimizer(points_per_dim=5)
+
+    def feasible(plan, step):
+        return has_valid_choice(plan, predictors, step, optimizer, np.random.default_rng(0), validity)
+
+    return spec, LegAssertion(leg_spec, POSE + ("ball_x", "ball_y"), feasible), validity, predictors, optimizer
+
+
+def test_leg_that_cannot_pass_gets_a_subgoal_before_it():
+    spec, leg, validity, predictors, optimizer = nested_setup()
+    one, _ = assert_subgoals(approach(2.0), validity, spec, leg.parameters)
+    assert not leg.feasible(one, 0)  # one subgoal: no leg from x = 2 reaches the approach's region
+    plan, asserted = assert_subgoals(approach(2.0), validity, spec, leg.parameters, leg=leg)
+    assert asserted == (0,)
+    assert [s.skill for s in plan.steps] == ["goto_pose_near_ball", "goto_pose_near_ball", "approach_ball"]
+    first, second, app = plan.steps
+    assert first.bound["x"] == 2.0 and first.free["x_g"] == "subgoal0_1.x"  # from the start to the new subgoal ...
+    assert second.free["x"] == "subgoal0_1.x" and second.free["x_g"] == "subgoal0.x"  # ... on to the first ...
+    assert app.free["x"] == "subgoal0.x" and first.bound["ball_x"] == second.bound["ball_x"] == 0.0  # ... and the ball
+    choice = refine_step(plan, predictors, 0, "refined", optimizer, np.random.default_rng(0), {}, validity=validity)
+    chosen = dict(zip(plan.free_names, choice.values))
+    assert choice.relaxations == 0 and np.isfinite(choice.predicted_s).all()
+    assert chosen["subgoal0_1.y"] >= 1.0 and chosen["subgoal0_1.x"] <= 1.5  # sideways, then clear to go on
+    assert chosen["subgoal0.x"] < -0.5 and abs(chosen["subgoal0.y"]) < 0.5  # the approach succeeds from there
+
+
+def test_leg_that_can_pass_gets_no_further_subgoal():
+    spec, leg, validity, _, _ = nested_setup()
+    plan, asserted = assert_subgoals(approach(1.0), validity, spec, leg.parameters, leg=leg)  # x = 1: legs are clear
+    assert asserted == (0,) and len(plan.steps) == 2 and "subgoal0_1.x" not in plan.free_names

@@ -87,6 +87,7 @@ def test_an_action_may_name_its_own_failure_classifier():
     ("scenario.first_episode=-1", "scenario.first_episode must be >= 0"),
     ("scenario.failure_cost_s=-30", "scenario.failure_cost_s must be >= 0"),
     ("scenario.subgoal.min_success_probability=high", "scenario.subgoal.min_success_probability must be a number"),
+    ("scenario.leg_subgoal.max_extra=-1", "scenario.leg_subgoal.max_extra must be >= 0"),
 ])
 def test_bad_assertion_settings_are_named(override, message):
     with pytest.raises(ConfigError, match=message.replace(".", r"\.")):

@@ -8,14 +8,15 @@ from typing import Sequence
 
 import numpy as np
 import pandas as pd
-from hydra.utils import get_class
+from hydra.utils import get_class, instantiate
 
 from hri_pipeline.pipeline import assertion_plots
-from hri_pipeline.pipeline.assertion import SubgoalSpec, assert_subgoals
+from hri_pipeline.pipeline.assertion import LegAssertion, SubgoalSpec, assert_subgoals
 from hri_pipeline.pipeline.context import RunContext
 from hri_pipeline.pipeline.evaluation import EpisodeJob, ExecutionSetup, outcomes_table, run_parallel
 from hri_pipeline.pipeline.failure_models import TrainedClassifier, ensure_failure_model
 from hri_pipeline.pipeline.collection import draw_episodes
+from hri_pipeline.pipeline.refinement import has_valid_choice
 from hri_pipeline.pipeline.scenarios.refinement import predictors_for
 from hri_pipeline.planning import InstantiatedPlan, InstantiatedStep, StepParameter
 
@@ -26,8 +27,8 @@ def bound_plan(skill: str, params: dict[str, float], order: Sequence[str]) -> In
     return InstantiatedPlan((step,), ())
 
 
-def subgoal_spec(ctx: RunContext) -> SubgoalSpec:
-    s = ctx.scenario_settings["subgoal"]
+def subgoal_spec(s: dict) -> SubgoalSpec:
+    """A ``SubgoalSpec`` from a scenario's ``subgoal`` (or ``leg_subgoal``) settings."""
     return SubgoalSpec(str(s["skill"]), tuple(s["goal_parameters"]), tuple(s["start_parameters"]),
                        {k: tuple(map(float, v)) for k, v in s["ranges"].items()}, dict(s.get("context") or {}),
                        dict(s.get("aligned") or {}),
@@ -42,7 +43,7 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
     leg = _trained_failure_model(ctx, str(leg_name), "leg_failure") if leg_name else None
     if "evaluate" not in stages:
         return
-    spec = subgoal_spec(ctx)
+    spec = subgoal_spec(s["subgoal"])
     skill_class = get_class(action.collection.skill["_target_"])
     subgoal_params = get_class(ctx.action(spec.skill).collection.skill["_target_"]).parameter_names
     first = int(s.get("first_episode", 0))  # another block of episodes: a validation set
@@ -51,11 +52,14 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
     validity = {action.name: failure.guard(s)}
     if leg is not None:
         validity[spec.skill] = leg.guard({"laplace": s.get("laplace", False), **s["subgoal"]})
-    jobs, asserted = [], {}
+    predictors = predictors_for(ctx, sorted({action.name, spec.skill}))
+    jobs, asserted, n_subgoals = [], {}, {}
     for i, params in zip(ids, episodes):
         plain = bound_plan(action.name, params, skill_class.parameter_names)
-        plan, failing = assert_subgoals(plain, validity, spec, subgoal_params)
+        leg_assertion = _leg_assertion(ctx, predictors, validity, i)
+        plan, failing = assert_subgoals(plain, validity, spec, subgoal_params, leg=leg_assertion)
         asserted[i] = bool(failing)
+        n_subgoals[i] = len(plan.steps) - len(plain.steps)
         setup = (action.name, params)
         jobs.append(EpisodeJob(i, plain, "baseline", {}, setup))  # the plain approach, no free parameters
         jobs.append(EpisodeJob(i, plan, "refined", None, setup))  # asserted subgoals refined
@@ -64,7 +68,7 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
         world=ctx.world,
         skills={name: ctx.action(name).collection.skill for name in skills},
         optimizer=ctx.optimizer,
-        predictors=predictors_for(ctx, skills),
+        predictors=predictors,
         validity=validity,
         seed=ctx.seed,
     )
@@ -73,6 +77,7 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
     results = [(e, names[m], o) for e, m, o in results]
     table = outcomes_table(results)
     table["asserted"] = table["episode"].map(asserted)
+    table["subgoals"] = table["episode"].map(n_subgoals).where(table["mode"] == "with_assertion", 0)
     wide = table.pivot(index="episode", columns="mode", values="success").astype(bool)
     durations = table.pivot(index="episode", columns="mode", values="duration_s")
     both = wide["without_assertion"] & wide["with_assertion"]
@@ -81,6 +86,7 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
         "assertion/predicted_fail_rate": float(np.mean(list(asserted.values()))),
         "assertion/success_without": float(wide["without_assertion"].mean()),
         "assertion/success_with": float(wide["with_assertion"].mean()),
+        "assertion/two_subgoals_rate": float(np.mean([n >= 2 for n in n_subgoals.values()])),
         "assertion/relaxed_rate": float(table.loc[table["mode"] == "with_assertion", "relaxations"].gt(0).mean()),
         "assertion/success_with_when_asserted": float(wide["with_assertion"][wide.index.map(asserted).to_numpy(bool)].mean())
         if any(asserted.values()) else float("nan"),
@@ -102,6 +108,22 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
     figure = assertion_plots.approaches_figure(execution, [j for j in jobs if j.mode == "refined" and j.episode in shown], ctx.world)
     ctx.tracker.log_figure(figure, "figures/asserted_approaches.png")
     assertion_plots.close(figure)
+
+
+def _leg_assertion(ctx: RunContext, predictors: dict, validity: dict, episode: int) -> LegAssertion | None:
+    """The scenario's ``leg_subgoal``: one more subgoal where no subgoal lets the leg pass."""
+    s = ctx.scenario_settings.get("leg_subgoal")
+    if not s:
+        return None
+    spec = subgoal_spec(s)
+    optimizer = instantiate(dict(ctx.optimizer), _convert_="all")
+    rng = np.random.default_rng([ctx.seed, 9, episode])  # the check's choices: the episode's own
+
+    def feasible(plan: InstantiatedPlan, step: int) -> bool:
+        return has_valid_choice(plan, predictors, step, optimizer, rng, validity)
+
+    parameters = get_class(ctx.action(spec.skill).collection.skill["_target_"]).parameter_names
+    return LegAssertion(spec, parameters, feasible, int(s.get("max_extra", 1)))
 
 
 def _trained_failure_model(ctx: RunContext, action: str, prefix: str) -> TrainedClassifier:
