@@ -27,6 +27,11 @@ subgoal:
     y: [-2.5, 2.5]
     v: [0.0, 0.05]             # (nearly) stop there: a moving start carries its turn rate, which the model cannot see
   near: {x: [x_g, 2.0], y: [y_g, 2.0]}   # ... and within 2 m of the ball: the leg model learned goals there
+approach_from_subgoal:         # the approach from a subgoal must also pass a model learned from approaches at
+  failure_model: approach_ball_from_subgoal   # such starts (at rest, facing phi_g, within 2 m of the ball)
+  min_success_probability: 0.9
+  laplace: true
+  failure_cost_s: 30.0
 leg_subgoal:                   # no subgoal lets the leg pass (a start next to the ball: every leg towards a good
   skill: goto_pose_near_ball   # subgoal touches it): one more subgoal before the leg, which may face any way
   goal_parameters: [x_g, y_g, phi_g, v_g]

@@ -94,6 +94,8 @@ def test_ball_approach_with_assertion_runs_end_to_end(tmp_path, tracking_overrid
         "robot.actions.approach_ball.n_test=20",
         "robot.actions.goto_pose_near_ball.n_train=40",
         "robot.actions.goto_pose_near_ball.n_test=20",
+        "robot.actions.approach_ball_from_subgoal.n_train=40",
+        "robot.actions.approach_ball_from_subgoal.n_test=20",
         "robot.actions.goto_pose.n_train=30",
         "collection.chunk_size=20",
         "workers=1",
@@ -101,6 +103,7 @@ def test_ball_approach_with_assertion_runs_end_to_end(tmp_path, tracking_overrid
     assert main(compose_config(overrides)) == 0
     out = capsys.readouterr().out
     assert "failure model of approach_ball" in out and "failure model of goto_pose_near_ball" in out
+    assert "failure model of approach_ball_from_subgoal" in out
     assert "Subgoal assertion" in out
     _, table = scenario_table(tmp_path, "soccer_ball_approach", "tables/approaches.csv")
     assert sorted(table["mode"].unique()) == ["with_assertion", "without_assertion"]

@@ -5,6 +5,7 @@ defaults:
   - /action@actions.dribble_ball: dribble_ball
   - /action@actions.approach_ball: approach_ball
   - /action@actions.goto_pose_near_ball: goto_pose_near_ball
+  - /action@actions.approach_ball_from_subgoal: approach_ball_from_subgoal
   - _self_
 
 name: pioneer

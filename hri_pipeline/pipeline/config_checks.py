@@ -66,6 +66,8 @@ RULES = (
     Rule("scenario.min_success_probability", float, 0),
     Rule("scenario.subgoal.min_success_probability", float, 0),
     Rule("scenario.leg_subgoal.max_extra", int, 0),
+    Rule("scenario.approach_from_subgoal.failure_cost_s", float, 0),
+    Rule("scenario.approach_from_subgoal.min_success_probability", float, 0),
 )
 
 

@@ -43,6 +43,16 @@ def window(mode: str, step: int, n_steps: int) -> tuple[int, ...]:
     raise ValueError(f"refinement mode must be one of {MODES}, got {mode!r}")
 
 
+def assessed(check: Validity, columns: Mapping[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """A check's mask and the seconds its failures are expected to cost (0 if it prices none)."""
+    if hasattr(check, "assess"):
+        passed, cost_s = check.assess(columns)
+    else:
+        passed = check(columns)
+        cost_s = np.zeros(len(passed))
+    return np.asarray(passed, dtype=bool), np.asarray(cost_s, dtype=float)
+
+
 @dataclass(frozen=True)
 class ChainObjective:
     """Summed predicted duration of ``steps`` of ``plan`` for (n, d) free-parameter arrays."""
@@ -74,14 +84,10 @@ class ChainObjective:
         ok, risk_s = np.ones(n, dtype=bool), np.zeros(n)
         for k in sorted(set(self.steps) | set(self.constrained_steps)):
             check = self.validity.get(self.plan.steps[k].skill)
-            if check is None:
-                continue
-            if hasattr(check, "assess"):
-                passed, cost_s = check.assess(columns[k])
+            if check is not None:
+                passed, cost_s = assessed(check, columns[k])
+                ok &= passed
                 risk_s += cost_s
-            else:
-                passed = check(columns[k])
-            ok &= np.asarray(passed, dtype=bool)
         return ok, risk_s
 
     def per_step(self, X: np.ndarray) -> np.ndarray:
@@ -121,6 +127,27 @@ class Refinement:
     result: OptimizeResult | None
     relaxations: int = 0
     """How often the failure models' checks were relaxed before a valid point was found."""
+
+
+@dataclass(frozen=True)
+class AllChecks:
+    """Several failure checks of one step: it passes where all do; its risk is the largest any
+    of them prices; relaxing it relaxes each check that can be."""
+
+    checks: tuple[Validity, ...]
+
+    def __call__(self, columns: Mapping[str, np.ndarray]) -> np.ndarray:
+        return self.assess(columns)[0]
+
+    def assess(self, columns: Mapping[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+        verdicts = [assessed(check, columns) for check in self.checks]
+        return np.logical_and.reduce([v[0] for v in verdicts]), np.maximum.reduce([v[1] for v in verdicts])
+
+    def relaxed(self) -> "AllChecks | None":
+        weaker = [getattr(check, "relaxed", lambda: None)() for check in self.checks]
+        if all(w is None for w in weaker):
+            return None
+        return AllChecks(tuple(w if w is not None else c for w, c in zip(weaker, self.checks)))
 
 
 def relaxed(validity: Mapping[str, Validity]) -> dict[str, Validity] | None:
@@ -193,8 +220,9 @@ def refine_step(
     """Optimise the free parameters that matter for the window of ``step`` (``step_problem``)."""
     problem = step_problem(plan, predictors, step, mode, fixed, start_override, validity)
     objective = problem.objective
-    if not problem.wanted:
-        return Refinement(step, mode, problem.mid, objective.per_step(problem.mid[None, :])[0], 0.0, None)
+    if not problem.wanted:  # nothing to choose: the duration models' prediction, whatever the checks say
+        unchecked = replace(objective, validity={})
+        return Refinement(step, mode, problem.mid, unchecked.per_step(problem.mid[None, :])[0], 0.0, None)
     started = time.perf_counter()
     result = optimizer.minimize(objective, problem.bounds, rng)
     relaxations = 0

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from hri_pipeline.optimization import GeneticOptimizer, GridOptimizer
-from hri_pipeline.pipeline.refinement import ChainObjective, refine_step, window
+from hri_pipeline.pipeline.refinement import AllChecks, ChainObjective, refine_step, window
 from hri_pipeline.planning import FreeParameter, InstantiatedPlan, InstantiatedStep, StepParameter
 
 
@@ -140,3 +140,24 @@ def test_priced_failures_pull_the_choice_towards_safer_points_and_stay_out_of_du
     x = np.array([[2.0]])
     np.testing.assert_allclose(objective.per_step(x), [[3.0, 1.0]])  # durations only
     np.testing.assert_allclose(objective(x), [3.0 + 1.0 + 5.0])
+
+
+def test_all_checks_pass_where_each_does_price_the_larger_risk_and_relax_together():
+    plan = two_step_plan()
+    grid = GridOptimizer(points_per_dim=601)
+    both = AllChecks((_Priced(), _Relaxable(1, lambda c: c["a"] > 0.5)))
+    ok, risk = both.assess({"a": np.array([0.0, 1.0, 2.0])})
+    assert not ok.any()  # the strict check rejects everything ...
+    np.testing.assert_allclose(risk, [0.0, 2.5, 5.0])  # ... the priced one's risk counts
+    weaker = both.relaxed()
+    assert weaker.relaxed() is None  # the priced check cannot be relaxed, the other only once
+    assert weaker({"a": np.array([0.0, 1.0])}).tolist() == [False, True]
+    refined = refine_step(plan, PREDICTORS, 0, "refined", grid, np.random.default_rng(0), {}, validity={"second": both})
+    assert refined.relaxations == 1 and refined.values[0] == pytest.approx(0.5, abs=0.02)  # a > 0.5, least risk
+
+
+def test_a_step_with_nothing_to_choose_reports_its_duration_model_whatever_the_checks():
+    plan = InstantiatedPlan((InstantiatedStep(0, "second", "second", ("p2", "p3"), (StepParameter("a", value=0.0),)),), ())
+    reject = {"second": lambda c: np.zeros(len(c["a"]), dtype=bool)}
+    choice = refine_step(plan, PREDICTORS, 0, "refined", GridOptimizer(), np.random.default_rng(0), {}, validity=reject)
+    np.testing.assert_allclose(choice.predicted_s, [5.0])  # 1 + 2 |0 - 2|, not INVALID

@@ -16,7 +16,7 @@ from hri_pipeline.pipeline.context import RunContext
 from hri_pipeline.pipeline.evaluation import EpisodeJob, ExecutionSetup, outcomes_table, run_parallel
 from hri_pipeline.pipeline.failure_models import TrainedClassifier, ensure_failure_model
 from hri_pipeline.pipeline.collection import draw_episodes
-from hri_pipeline.pipeline.refinement import has_valid_choice
+from hri_pipeline.pipeline.refinement import AllChecks, has_valid_choice
 from hri_pipeline.pipeline.scenarios.refinement import predictors_for
 from hri_pipeline.planning import InstantiatedPlan, InstantiatedStep, StepParameter
 
@@ -41,6 +41,8 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
     failure = _trained_failure_model(ctx, action.name, "failure")
     leg_name = s["subgoal"].get("failure_model")  # the leg to the subgoal must succeed too
     leg = _trained_failure_model(ctx, str(leg_name), "leg_failure") if leg_name else None
+    practised = s.get("approach_from_subgoal")  # a model of the approach learned at subgoal-like starts
+    at_subgoal = _trained_failure_model(ctx, str(practised["failure_model"]), "subgoal_approach_failure") if practised else None
     if "evaluate" not in stages:
         return
     spec = subgoal_spec(s["subgoal"])
@@ -49,7 +51,10 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
     first = int(s.get("first_episode", 0))  # another block of episodes: a validation set
     ids = range(first, first + int(s["n_episodes"]))
     episodes = draw_episodes(action.collection, "eval", ids)
-    validity = {action.name: failure.guard(s)}
+    decision = {action.name: failure.guard(s)}  # whether to assert: the random approaches' tree (Table II)
+    validity = dict(decision)  # where the subgoal may lie: also the model learned at such starts
+    if at_subgoal is not None:
+        validity[action.name] = AllChecks((decision[action.name], at_subgoal.guard(practised)))
     if leg is not None:
         validity[spec.skill] = leg.guard({"laplace": s.get("laplace", False), **s["subgoal"]})
     predictors = predictors_for(ctx, sorted({action.name, spec.skill}))
@@ -57,7 +62,7 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
     for i, params in zip(ids, episodes):
         plain = bound_plan(action.name, params, skill_class.parameter_names)
         leg_assertion = _leg_assertion(ctx, predictors, validity, i)
-        plan, failing = assert_subgoals(plain, validity, spec, subgoal_params, leg=leg_assertion)
+        plan, failing = assert_subgoals(plain, decision, spec, subgoal_params, leg=leg_assertion)
         asserted[i] = bool(failing)
         n_subgoals[i] = len(plan.steps) - len(plain.steps)
         setup = (action.name, params)
