@@ -109,10 +109,19 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
                             "paper": s.get("paper", "")}])
     ctx.tracker.log_table(report, "tables/assertion.csv")
     print(f"\nSubgoal assertion ({ctx.scenario}, simulated):\n{report.to_string(index=False)}")
-    shown = [i for i, a in asserted.items() if a][: int(s.get("figures", {}).get("n_approaches", 3))]
+    shown = _shown_episodes(asserted, n_subgoals, int(s.get("figures", {}).get("n_approaches", 3)))
     figure = assertion_plots.approaches_figure(execution, [j for j in jobs if j.mode == "refined" and j.episode in shown], ctx.world)
     ctx.tracker.log_figure(figure, "figures/asserted_approaches.png")
     assertion_plots.close(figure)
+
+
+def _shown_episodes(asserted: dict[int, bool], n_subgoals: dict[int, int], n: int) -> list[int]:
+    """The first ``n`` asserted episodes, one of them with two subgoals if there is one."""
+    first = [i for i, a in asserted.items() if a][:n]
+    nested = [i for i, k in n_subgoals.items() if k >= 2]
+    if nested and n > 0 and not set(nested) & set(first):
+        first = first[: n - 1] + nested[:1]
+    return first
 
 
 def _leg_assertion(ctx: RunContext, predictors: dict, validity: dict, episode: int) -> LegAssertion | None:
