@@ -144,13 +144,11 @@ class AllChecks:
         return np.logical_and.reduce([v[0] for v in verdicts]), np.maximum.reduce([v[1] for v in verdicts])
 
     def relaxed(self) -> "AllChecks | None":
-        weaker = [getattr(check, "relaxed", lambda: None)() for check in self.checks]
-        if all(w is None for w in weaker):
-            return None
-        return AllChecks(tuple(w if w is not None else c for w, c in zip(weaker, self.checks)))
+        weaker = relaxed(dict(enumerate(self.checks)))
+        return AllChecks(tuple(weaker.values())) if weaker is not None else None
 
 
-def relaxed(validity: Mapping[str, Validity]) -> dict[str, Validity] | None:
+def relaxed(validity: Mapping[Any, Validity]) -> dict[Any, Validity] | None:
     """Each check's next weaker form (see ``Validity``), or None when none can be relaxed."""
     weaker = {skill: getattr(check, "relaxed", lambda: None)() for skill, check in validity.items()}
     if all(w is None for w in weaker.values()):

@@ -24,6 +24,7 @@ import numpy as np
 import pybullet as p
 import pybullet_data
 from pybullet_utils.bullet_client import BulletClient
+
 from hri_pipeline.sim.world import new_client
 
 ARM_URDF = "xarm/xarm6_robot.urdf"

@@ -4,7 +4,7 @@ asserted, subgoal refinement where it lies."""
 
 from __future__ import annotations
 
-from typing import Sequence
+from typing import Callable, Sequence
 
 import numpy as np
 import pandas as pd
@@ -58,11 +58,11 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
     if leg is not None:
         validity[spec.skill] = leg.guard({"laplace": s.get("laplace", False), **s["subgoal"]})
     predictors = predictors_for(ctx, sorted({action.name, spec.skill}))
+    leg_assertion = _leg_assertions(ctx, predictors, validity)
     jobs, asserted, n_subgoals = [], {}, {}
     for i, params in zip(ids, episodes):
         plain = bound_plan(action.name, params, skill_class.parameter_names)
-        leg_assertion = _leg_assertion(ctx, predictors, validity, i)
-        plan, failing = assert_subgoals(plain, decision, spec, subgoal_params, leg=leg_assertion)
+        plan, failing = assert_subgoals(plain, decision, spec, subgoal_params, leg=leg_assertion(i))
         asserted[i] = bool(failing)
         n_subgoals[i] = len(plan.steps) - len(plain.steps)
         setup = (action.name, params)
@@ -124,20 +124,25 @@ def _shown_episodes(asserted: dict[int, bool], n_subgoals: dict[int, int], n: in
     return first
 
 
-def _leg_assertion(ctx: RunContext, predictors: dict, validity: dict, episode: int) -> LegAssertion | None:
-    """The scenario's ``leg_subgoal``: one more subgoal where no subgoal lets the leg pass."""
+def _leg_assertions(ctx: RunContext, predictors: dict, validity: dict) -> Callable[[int], LegAssertion | None]:
+    """Episode -> the scenario's ``leg_subgoal``: one more subgoal where no subgoal lets the
+    leg pass (its feasibility check draws from the episode's own generator); None without one."""
     s = ctx.scenario_settings.get("leg_subgoal")
     if not s:
-        return None
+        return lambda episode: None
     spec = subgoal_spec(s)
-    optimizer = instantiate(dict(ctx.optimizer), _convert_="all")
-    rng = np.random.default_rng([ctx.seed, 9, episode])  # the check's choices: the episode's own
-
-    def feasible(plan: InstantiatedPlan, step: int) -> bool:
-        return has_valid_choice(plan, predictors, step, optimizer, rng, validity)
-
     parameters = get_class(ctx.action(spec.skill).collection.skill["_target_"]).parameter_names
-    return LegAssertion(spec, parameters, feasible, int(s.get("max_extra", 1)))
+    optimizer = instantiate(dict(ctx.optimizer), _convert_="all")  # stateless between minimisations
+
+    def for_episode(episode: int) -> LegAssertion:
+        rng = np.random.default_rng([ctx.seed, 9, episode])
+
+        def feasible(plan: InstantiatedPlan, step: int) -> bool:
+            return has_valid_choice(plan, predictors, step, optimizer, rng, validity)
+
+        return LegAssertion(spec, parameters, feasible, int(s.get("max_extra", 1)))
+
+    return for_episode
 
 
 def _trained_failure_model(ctx: RunContext, action: str, prefix: str) -> TrainedClassifier:
