@@ -89,7 +89,7 @@ def test_ball_approach_with_assertion_runs_end_to_end(tmp_path, tracking_overrid
     overrides = tracking_overrides + [
         "robot=pioneer",
         "scenario=soccer_ball_approach",
-        "scenario.n_episodes=8",
+        "scenario.episodes=8",
         "robot.actions.approach_ball.n_train=60",
         "robot.actions.approach_ball.n_test=20",
         "robot.actions.goto_pose_near_ball.n_train=40",
@@ -104,19 +104,17 @@ def test_ball_approach_with_assertion_runs_end_to_end(tmp_path, tracking_overrid
     out = capsys.readouterr().out
     assert "failure model of approach_ball" in out and "failure model of goto_pose_near_ball" in out
     assert "failure model of approach_ball_from_subgoal" in out
-    assert "Subgoal assertion" in out
-    _, table = scenario_table(tmp_path, "soccer_ball_approach", "tables/approaches.csv")
+    assert "Table III (soccer_ball_approach" in out and "without_assertion -> with_assertion" in out
+    _, table = scenario_table(tmp_path, "soccer_ball_approach", "tables/episodes.csv")
     assert sorted(table["mode"].unique()) == ["with_assertion", "without_assertion"]
     assert len(table) == 16
-    asserted = table[(table["mode"] == "with_assertion") & table["asserted"]]
-    plain = table[(table["mode"] == "with_assertion") & ~table["asserted"]]
-    assert (plain["n_steps"] == 1).all()
+    plain = table[table["mode"] == "without_assertion"]
+    asserted = table[(table["mode"] == "with_assertion") & (table["subgoals"] > 0)]
+    assert (plain["subgoals"] == 0).all() and (plain["n_steps"] == 1).all()  # assertion off: the plain approach
     assert len(asserted) >= 2  # seed 0: 3 of the 8 starts are predicted to fail
     # the leg to the subgoal ran first; the subgoal faces the approach heading (not free)
     assert asserted["step0_goto_pose_near_ball_observed_s"].notna().all()
     assert "free.subgoal0.x" in table.columns and "free.subgoal0.phi" not in table.columns
-    assert (table.loc[table["mode"] == "without_assertion", "subgoals"] == 0).all()
-    assert (asserted["subgoals"] >= 1).all()  # one, or two where no subgoal lets the leg pass
     done = asserted[asserted["success"]]
     assert (done["n_steps"] == done["subgoals"] + 1).all()  # every subgoal's leg ran, then the approach
 
@@ -126,13 +124,17 @@ def test_soccer_refinement_runs_end_to_end(tmp_path, tracking_overrides, capsys)
     overrides = tracking_overrides + [
         "robot=pioneer",
         "scenario=soccer_approach_dribble",
-        "scenario.n_episodes=4",
-        "scenario.oracle.n_episodes=0",
-        "scenario.figures.n_trajectories=1",
+        "scenario.episodes=4",
+        "scenario.oracle.episodes=0",
+        "scenario.figures.trajectories=1",
         "robot.actions.goto_pose.n_train=30",
         "robot.actions.dribble_ball.n_train=30",
         "robot.actions.approach_ball.n_train=60",
         "robot.actions.approach_ball.n_test=20",
+        "robot.actions.goto_pose_near_ball.n_train=40",
+        "robot.actions.goto_pose_near_ball.n_test=20",
+        "robot.actions.approach_ball_from_subgoal.n_train=40",
+        "robot.actions.approach_ball_from_subgoal.n_test=20",
         "collection.chunk_size=20",
         "workers=1",
     ]
@@ -143,5 +145,6 @@ def test_soccer_refinement_runs_end_to_end(tmp_path, tracking_overrides, capsys)
     assert sorted(table["mode"].unique()) == ["greedy", "refined"] and len(table) == 8
     assert table["free.pos2.phi"].between(-3.15, 3.15).all()
     metrics = run.data.metrics
-    assert {"eval/improvement", "eval/p_value", "eval/refine_wall_median_s"} <= set(metrics)
-    assert metrics["eval/n_paired"] <= 4 and 0 < metrics["eval/refine_wall_median_s"]
+    assert {"compare/refined.improvement", "compare/refined.p_value", "compare/refined.mcnemar_p",
+            "compare/refined.all_improvement", "eval/refine_wall_median_s"} <= set(metrics)
+    assert metrics["compare/refined.n"] == 4 and 0 < metrics["eval/refine_wall_median_s"]

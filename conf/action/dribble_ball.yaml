@@ -4,6 +4,7 @@ defaults:
   - _self_
 
 name: dribble_ball
+failure_model: true       # also learn when it fails (ball lost, timeout): refinement prices the dribble's risk
 skill:
   _target_: hri_pipeline.skills.dribble_ball.DribbleBall
   arcs: false             # turn-drive-turn: pivot to face the goal, straight, pivot into its heading

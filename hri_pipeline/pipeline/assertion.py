@@ -1,25 +1,23 @@
-"""Subgoal assertion (paper Sec. V): when a step's failure model predicts failure, insert a
-subgoal before it, from which the step is predicted to succeed.
+"""Subgoal assertion (paper Sec. V): before a step that is predicted to fail, insert a
+subgoal from which it is predicted to succeed.
 
-The inserted step runs ``subgoal_skill`` (``goto_pose``) from the failing step's start to a new
-free subgoal; the failing step then starts at that subgoal. Subgoal refinement later chooses
-the subgoal, with the failing step's duration INVALID wherever its failure model still
-predicts failure (the ``validity`` of the refinement objective).
+The inserted step runs the subgoal spec's skill (a goto_pose) from the failing step's start
+to a new free subgoal; the failing step then starts at that subgoal. Subgoal refinement
+chooses the subgoal, with the failing step's duration INVALID wherever its failure model still
+predicts failure. When to assert is the execution mode's decision (``modes``): when
+refinement finds no choice for the step that passes its failure checks. The same rule applies
+to the inserted leg (the goto_pose must not push the ball it is about to approach): a leg
+without a passing choice gets one more subgoal before it.
 
-The inserted leg may have a failure model of its own (``goto_pose`` must not push the ball it
-is about to approach). When no subgoal lets both the leg and the failing step pass (a start
-right next to the ball, from which every leg towards a good subgoal touches it), the same
-rule applies to the leg: a ``LegAssertion`` inserts one more subgoal before it.
+An ``ExecutionPlan`` is the plan with the roles of its steps (asserted legs, steps that start
+at a subgoal), which decide the refinement windows and the checks of each step.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
-from typing import Callable, Mapping, Sequence
+from typing import Mapping, Sequence
 
-import numpy as np
-
-from hri_pipeline.pipeline.refinement import Validity
 from hri_pipeline.planning import FreeParameter, InstantiatedPlan, InstantiatedStep, StepParameter
 
 
@@ -56,25 +54,6 @@ class SubgoalSpec:
         missing = [p for p in self.start_parameters if p not in self.ranges and p not in self.aligned]
         if missing:
             raise KeyError(f"assertion.ranges has no range for subgoal parameters {missing}")
-
-
-@dataclass(frozen=True)
-class LegAssertion:
-    """Subgoals before an inserted leg that cannot pass: ``feasible(plan, step)`` says whether
-    the free parameters of ``step`` (the leg) and the next can be chosen so that every failure
-    check passes; while not, up to ``max_extra`` times, ``spec`` inserts a subgoal before the
-    leg (its skill's parameters are ``parameters``)."""
-
-    spec: SubgoalSpec
-    parameters: tuple[str, ...]
-    feasible: Callable[[InstantiatedPlan, int], bool]
-    max_extra: int = 1
-
-
-def predicted_to_fail(plan: InstantiatedPlan, step: int, failure: Validity, values: np.ndarray) -> bool:
-    """The failure model's verdict on ``step`` with the free parameters at ``values``."""
-    columns = {k: np.asarray(v)[None] if np.ndim(v) == 0 else v for k, v in plan.parameters_for_batch(values[None, :])[step].items()}
-    return not bool(failure(columns)[0])
 
 
 def insert_subgoal(plan: InstantiatedPlan, step: int, spec: SubgoalSpec, skill_parameters: Sequence[str]) -> InstantiatedPlan:
@@ -137,30 +116,29 @@ def _subgoal_range(spec: SubgoalSpec, p: str, of_failing: Mapping[str, StepParam
     return low, high
 
 
-def assert_subgoals(
-    plan: InstantiatedPlan,
-    failure: Mapping[str, Validity],
-    spec: SubgoalSpec,
-    skill_parameters: Sequence[str],
-    values: np.ndarray | None = None,
-    leg: LegAssertion | None = None,
-) -> tuple[InstantiatedPlan, tuple[int, ...]]:
-    """Insert a subgoal before every step whose failure model predicts failure; free
-    parameters are judged at ``values`` (default: the middle of their ranges). With ``leg``,
-    an inserted leg that cannot pass gets subgoals before it too. Steps of skills without a
-    failure model pass through unchanged. Returns the plan and the asserted steps (indices in
-    the original plan)."""
-    low, high = plan.bounds
-    x = (low + high) / 2.0 if values is None else np.asarray(values, dtype=float)
-    failing = [k for k, s in enumerate(plan.steps) if s.skill in failure and predicted_to_fail(plan, k, failure[s.skill], x)]
-    inserted = 0
-    for k in failing:
-        at = k + inserted
-        plan = insert_subgoal(plan, at, spec, skill_parameters)
-        inserted += 1
-        for _ in range(leg.max_extra if leg is not None else 0):
-            if leg.feasible(plan, at):
-                break
-            plan = insert_subgoal(plan, at, leg.spec, leg.parameters)
-            inserted += 1
-    return plan, tuple(failing)
+@dataclass(frozen=True)
+class ExecutionPlan:
+    """A plan being executed, with the roles of its steps: ``inserted`` marks asserted subgoal
+    legs, ``from_subgoal`` steps that start at an asserted subgoal (they may have checks of
+    their own: models learned at such starts)."""
+
+    plan: InstantiatedPlan
+    inserted: tuple[bool, ...]
+    from_subgoal: tuple[bool, ...]
+
+    @classmethod
+    def of(cls, plan: InstantiatedPlan) -> "ExecutionPlan":
+        n = len(plan.steps)
+        return cls(plan, (False,) * n, (False,) * n)
+
+    @property
+    def n_subgoals(self) -> int:
+        return sum(self.inserted)
+
+    def with_subgoal(self, step: int, spec: SubgoalSpec, skill_parameters: Sequence[str]) -> "ExecutionPlan":
+        """A subgoal inserted before ``step``: the new leg starts where ``step`` started, and
+        ``step`` (now one later) starts at the subgoal."""
+        plan = insert_subgoal(self.plan, step, spec, skill_parameters)
+        inserted = self.inserted[:step] + (True, self.inserted[step]) + self.inserted[step + 1 :]
+        from_subgoal = self.from_subgoal[:step] + (self.from_subgoal[step], True) + self.from_subgoal[step + 1 :]
+        return ExecutionPlan(plan, inserted, from_subgoal)

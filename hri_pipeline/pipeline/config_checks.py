@@ -1,7 +1,8 @@
 """Check a composed configuration before any work starts.
 
 Each rule names a config path (``*`` matches one level), the type it must have and its
-allowed range; a violation raises ``ConfigError`` naming the path and the value.
+allowed range; a violation raises ``ConfigError`` naming the path and the value. The
+scenario's settings are checked by their typed structure instead (``scenario_settings``).
 """
 
 from __future__ import annotations
@@ -59,16 +60,8 @@ RULES = (
     Rule("robot.world.*_radps.*", float, 0, exclusive_minimum=True),
     Rule("robot.world.*_radps2.*", float, 0, exclusive_minimum=True),
     Rule("robot.actions.*.skill.timeout_s", float, 0, exclusive_minimum=True),
-    Rule("scenario.n_episodes", int, 1),
-    Rule("scenario.first_episode", int, 0),
-    Rule("scenario.failure_cost_s", float, 0),
-    Rule("scenario.subgoal.failure_cost_s", float, 0),
-    Rule("scenario.min_success_probability", float, 0),
-    Rule("scenario.subgoal.min_success_probability", float, 0),
-    Rule("scenario.leg_subgoal.max_extra", int, 0),
-    Rule("scenario.approach_from_subgoal.failure_cost_s", float, 0),
-    Rule("scenario.approach_from_subgoal.min_success_probability", float, 0),
 )
+"""The scenario's own settings are checked by their typed structure (``scenario_settings``)."""
 
 
 def _leaves(node: Any, prefix: str = "") -> Iterator[tuple[str, Any]]:

@@ -58,7 +58,8 @@ class RunContext:
     optimizer: Mapping[str, Any]
     planner: str
     world: Mapping[str, Any]
-    scenario_settings: Mapping[str, Any]
+    scenario_settings: Any
+    """The typed scenario (``scenario_settings.ActionModelsScenario`` or ``ExecutionScenario``)."""
     collection: CollectionSettings
     tracker: Tracker
     allow_training: bool = True

@@ -51,7 +51,8 @@ def action_specs(cfg: DictConfig) -> dict[str, ActionSpec]:
     return specs
 
 
-def build_context(cfg: DictConfig) -> RunContext:
+def build_context(cfg: DictConfig, scenario: Any) -> RunContext:
+    """The run's context; ``scenario`` is the typed scenario (``scenario_settings.load_scenario``)."""
     tracking = cfg.tracking
     return RunContext(
         robot=str(cfg.robot.name),
@@ -66,7 +67,7 @@ def build_context(cfg: DictConfig) -> RunContext:
         optimizer=_plain(cfg.optimizer),
         planner=str(cfg.planner.name),
         world=_plain(cfg.robot.world),
-        scenario_settings=_plain(cfg.scenario),
+        scenario_settings=scenario,
         collection=CollectionSettings(
             chunk_size=int(cfg.collection.chunk_size),
             until_stable=bool(cfg.collection.until_stable),

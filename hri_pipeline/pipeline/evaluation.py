@@ -1,8 +1,8 @@
-"""Paired evaluation of execution modes on the same episodes (the paper's Table III protocol).
+"""Executing episodes in several execution modes, in parallel (the paper's Table III protocol).
 
 Episodes run in parallel worker processes, each with its own world; episode ``i`` uses noise
 and optimiser generators seeded by ``(seed, i)`` only, so results do not depend on the number
-of workers, and every mode of one episode sees the same start.
+of workers, and every mode of one episode sees the same start and the same noise stream.
 """
 
 from __future__ import annotations
@@ -14,11 +14,11 @@ import numpy as np
 import pandas as pd
 from hydra.utils import instantiate
 from joblib import Parallel, delayed
-from scipy import stats
 
 from hri_pipeline.pipeline.execution import ChainOutcome, execute_plan
+from hri_pipeline.pipeline.modes import Mode
 from hri_pipeline.pipeline.progress import Progress
-from hri_pipeline.pipeline.refinement import Predictor, Validity
+from hri_pipeline.pipeline.refinement import Predictor
 from hri_pipeline.planning import InstantiatedPlan
 
 
@@ -30,19 +30,20 @@ class ExecutionSetup:
     skills: Mapping[str, Mapping[str, Any]]
     optimizer: Mapping[str, Any]
     predictors: Mapping[str, Predictor]
-    validity: Mapping[str, Validity]
+    modes: Mapping[str, Mode]
     seed: int
 
 
 @dataclass(frozen=True)
 class EpisodeJob:
-    """One execution: an episode's plan in one mode (``baseline``: fixed free values;
-    ``setup``: the skill and parameters whose ``reset_to`` starts the episode)."""
+    """One execution: an episode's plan in one of the setup's modes (``pinned``: free values
+    fixed beforehand, as the oracle's grid; ``setup``: the skill and parameters whose
+    ``reset_to`` starts the episode; ``belief``: the world's layout)."""
 
     episode: int
     plan: InstantiatedPlan
     mode: str
-    baseline: Mapping[str, float] | None = None
+    pinned: Mapping[str, float] | None = None
     setup: tuple[str, Mapping[str, float]] | None = None
     belief: Mapping[str, float] | None = None
 
@@ -65,9 +66,8 @@ def run_episodes(
         for job in jobs:
             noise_rng, optimizer_rng = _rngs(setup.seed, job.episode)
             outcome = execute_plan(
-                world, skills, job.plan, setup.predictors, job.mode, optimizer, noise_rng, optimizer_rng,
-                baseline=job.baseline, validity=setup.validity, record_trajectory=record_trajectory, setup=job.setup,
-                belief=job.belief,
+                world, skills, job.plan, setup.modes[job.mode], setup.predictors, optimizer, noise_rng, optimizer_rng,
+                pinned=job.pinned, record_trajectory=record_trajectory, setup=job.setup, belief=job.belief,
             )
             out.append((job.episode, job.mode, outcome))
     finally:
@@ -98,7 +98,8 @@ def run_parallel(
 
 
 def outcomes_table(results: Sequence[tuple[int, str, ChainOutcome]]) -> pd.DataFrame:
-    """One row per (episode, mode): total observed and predicted duration, success, steps."""
+    """One row per (episode, mode): total observed and predicted duration, success, the first
+    failure's cause, steps run, subgoals asserted, refinement time and relaxations."""
     rows = []
     for episode, mode, outcome in results:
         rows.append(
@@ -108,8 +109,9 @@ def outcomes_table(results: Sequence[tuple[int, str, ChainOutcome]]) -> pd.DataF
                 "duration_s": outcome.duration_s,
                 "predicted_s": outcome.predicted_s,
                 "success": outcome.success,
-                "failure": next((s.failure for s in outcome.steps if not s.success), ""),
+                "failure": outcome.failure,
                 "n_steps": len(outcome.steps),
+                "subgoals": outcome.n_subgoals,
                 "refine_wall_s": float(sum(s.refine_wall_s for s in outcome.steps)),
                 "relaxations": int(sum(s.relaxations for s in outcome.steps)),
                 **{f"step{s.step}_{s.skill}_observed_s": s.observed_s for s in outcome.steps},
@@ -118,45 +120,3 @@ def outcomes_table(results: Sequence[tuple[int, str, ChainOutcome]]) -> pd.DataF
             }
         )
     return pd.DataFrame(rows)
-
-
-@dataclass(frozen=True)
-class PairedComparison:
-    """Table III: baseline (greedy) against refined on the episodes where both succeeded."""
-
-    n: int
-    mean_baseline_s: float
-    mean_refined_s: float
-    improvement: float
-    p_value: float
-    success_baseline: float
-    success_refined: float
-
-    def as_metrics(self) -> dict[str, float]:
-        return {
-            "eval/n_paired": self.n,
-            "eval/t_g_s": self.mean_baseline_s,
-            "eval/t_s_s": self.mean_refined_s,
-            "eval/improvement": self.improvement,
-            "eval/p_value": self.p_value,
-            "eval/success_greedy": self.success_baseline,
-            "eval/success_refined": self.success_refined,
-        }
-
-
-def paired_comparison(table: pd.DataFrame, baseline: str, refined: str) -> PairedComparison:
-    """Improvement 1 - mean(t_s / t_g) and the dependent t-test over paired successful episodes."""
-    wide = table.pivot(index="episode", columns="mode", values=["duration_s", "success"])
-    both = wide["success"][baseline].astype(bool) & wide["success"][refined].astype(bool)
-    t_g = wide["duration_s"][baseline][both].to_numpy(float)
-    t_s = wide["duration_s"][refined][both].to_numpy(float)
-    p = float(stats.ttest_rel(t_s, t_g).pvalue) if len(t_g) >= 2 else float("nan")
-    return PairedComparison(
-        n=int(both.sum()),
-        mean_baseline_s=float(t_g.mean()) if len(t_g) else float("nan"),
-        mean_refined_s=float(t_s.mean()) if len(t_s) else float("nan"),
-        improvement=float(1.0 - np.mean(t_s / t_g)) if len(t_g) else float("nan"),
-        p_value=p,
-        success_baseline=float(wide["success"][baseline].astype(bool).mean()),
-        success_refined=float(wide["success"][refined].astype(bool).mean()),
-    )

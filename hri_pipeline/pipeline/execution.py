@@ -1,8 +1,9 @@
-"""Execute an instantiated plan in simulation, refining free parameters step by step.
+"""Execute an instantiated plan in simulation in one execution mode, step by step.
 
-At every step the robot observes where it really is (its start state), the optimiser picks
-the free parameters of the steps in the mode's window (greedy: this step; refined: this and
-the next; chain: all remaining), and the skill runs. Subgoals that were executed are pinned.
+At every step the robot observes where it really is (its start state); the mode decides
+(``modes.Mode.choose``) whether to assert subgoals before the step and which free parameters
+to run it with; the skill runs. Subgoals that were executed are pinned. A step for which no
+choice passes the failure checks, even relaxed, is not run: it fails with ``no_valid_choice``.
 """
 
 from __future__ import annotations
@@ -12,9 +13,13 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from hri_pipeline.pipeline.refinement import Predictor, Validity, refine_step
+from hri_pipeline.pipeline.assertion import ExecutionPlan
+from hri_pipeline.pipeline.modes import Mode
+from hri_pipeline.pipeline.refinement import Predictor
 from hri_pipeline.planning import InstantiatedPlan
 from hri_pipeline.skills.base import Skill
+
+FAILURE_NO_VALID_CHOICE = "no_valid_choice"
 
 
 @dataclass(frozen=True)
@@ -29,6 +34,8 @@ class StepRecord:
     parameters: Mapping[str, float]
     relaxations: int = 0
     """How often the failure models' checks were relaxed to find a valid choice."""
+    inserted: bool = False
+    """Whether the step is the leg to an asserted subgoal."""
 
 
 @dataclass(frozen=True)
@@ -37,6 +44,8 @@ class ChainOutcome:
     steps: tuple[StepRecord, ...]
     free_values: Mapping[str, float]
     trajectories: tuple[np.ndarray | None, ...]
+    n_subgoals: int = 0
+    """Subgoals asserted during the execution."""
 
     @property
     def success(self) -> bool:
@@ -50,65 +59,61 @@ class ChainOutcome:
     def predicted_s(self) -> float:
         return float(sum(s.predicted_s for s in self.steps))
 
-
-def fixed_values(plan: InstantiatedPlan, values: Mapping[str, float]) -> np.ndarray:
-    """A free-parameter vector from a name -> value mapping, clipped into the ranges."""
-    low, high = plan.bounds
-    missing = [n for n in plan.free_names if n not in values]
-    if missing:
-        raise KeyError(f"no value given for free parameters {missing}")
-    return np.clip([values[n] for n in plan.free_names], low, high)
+    @property
+    def failure(self) -> str:
+        return next((s.failure for s in self.steps if not s.success), "")
 
 
 def execute_plan(
     world: Any,
     skills: Mapping[str, Skill],
     plan: InstantiatedPlan,
+    mode: Mode,
     predictors: Mapping[str, Predictor],
-    mode: str,
     optimizer: Any,
     noise_rng: np.random.Generator,
     optimizer_rng: np.random.Generator,
-    baseline: Mapping[str, float] | None = None,
-    validity: Mapping[str, Validity] | None = None,
+    pinned: Mapping[str, float] | None = None,
     record_trajectory: bool = False,
     setup: tuple[str, Mapping[str, float]] | None = None,
     belief: Mapping[str, float] | None = None,
 ) -> ChainOutcome:
-    """Reset the world to the episode's start, then run each step; ``mode="baseline"`` uses
-    the fixed ``baseline`` values for the free parameters instead of optimising. The start is
-    the world laid out as ``belief`` (``world.apply_belief``) when given, else the
-    ``reset_to`` of ``setup`` (skill, parameters) or, by default, of the first step."""
-    low, high = plan.bounds
-    start_values = fixed_values(plan, baseline) if mode == "baseline" else (low + high) / 2.0
+    """Reset the world to the episode's start, then run each step in ``mode``; ``pinned``
+    fixes free parameters beforehand (the oracle's grid), on top of the mode's own fixed
+    values. The start is the world laid out as ``belief`` (``world.apply_belief``) when given,
+    else the ``reset_to`` of ``setup`` (skill, parameters) or, by default, of the first step."""
+    current = ExecutionPlan.of(plan)
+    fixed = {**mode.fixed_values(plan), **dict(pinned or {})}
     if belief is not None:
         world.apply_belief(belief)
     else:
-        setup_skill, setup_params = setup or (plan.steps[0].skill, plan.parameters_for(start_values)[0])
+        low, high = plan.bounds
+        values = np.array([fixed.get(n, (lo + hi) / 2.0) for n, lo, hi in zip(plan.free_names, low, high)])
+        setup_skill, setup_params = setup or (plan.steps[0].skill, plan.parameters_for(values)[0])
         skills[setup_skill].reset_to(world, setup_params)
-    pinned: dict[str, float] = {}
     records, trajectories = [], []
-    values = start_values.copy()
-    for k, step in enumerate(plan.steps):
+    values = np.zeros(0)
+    k = 0
+    while k < len(current.plan.steps):
+        current, choice = mode.choose(current, k, predictors, optimizer, optimizer_rng, fixed,
+                                      lambda skill: skills[skill].start_state(world))
+        step = current.plan.steps[k]
         skill = skills[step.skill]
-        observed_start = skill.start_state(world)
-        relaxations = 0
-        if mode == "baseline":
-            wall = 0.0
-            columns = {**plan.parameters_for(values)[k], **observed_start}
-            predicted = float(predictors[step.skill]({n: np.array([v]) for n, v in columns.items()})[0])
-        else:
-            choice = refine_step(plan, predictors, k, mode, optimizer, optimizer_rng, pinned, observed_start, validity)
-            values, wall, predicted = choice.values, choice.wall_time_s, float(choice.predicted_s[0])
-            relaxations = choice.relaxations
-        params = {**plan.parameters_for(values)[k], **observed_start}
+        values = choice.values
+        params = {**current.plan.parameters_for(values)[k], **skill.start_state(world)}
+        predicted = float(choice.predicted_s[0])
+        if not choice.valid:
+            records.append(StepRecord(k, step.skill, predicted, 0.0, False, FAILURE_NO_VALID_CHOICE, choice.wall_time_s,
+                                      params, choice.relaxations, current.inserted[k]))
+            trajectories.append(None)
+            break
         outcome = skill.execute(world, params, noise_rng, record_trajectory=record_trajectory)
-        pinned.update({name: float(values[j]) for j, name in enumerate(plan.free_names) if name in step.free.values()})
-        records.append(
-            StepRecord(k, step.skill, predicted, outcome.duration_s, outcome.success, outcome.failure or "", wall, params,
-                       relaxations)
-        )
+        fixed.update({name: float(values[j]) for j, name in enumerate(current.plan.free_names) if name in step.free.values()})
+        records.append(StepRecord(k, step.skill, predicted, outcome.duration_s, outcome.success, outcome.failure or "",
+                                  choice.wall_time_s, params, choice.relaxations, current.inserted[k]))
         trajectories.append(outcome.trajectory)
         if not outcome.success:
             break
-    return ChainOutcome(mode, tuple(records), dict(zip(plan.free_names, map(float, values))), tuple(trajectories))
+        k += 1
+    return ChainOutcome(mode.name, tuple(records), dict(zip(current.plan.free_names, map(float, values))),
+                        tuple(trajectories), current.n_subgoals)

@@ -138,11 +138,11 @@ class TrainedClassifier:
     ) -> SuccessPredictor:
         return SuccessPredictor(self.model, self.features, min_probability, dict(margins or {}), laplace, failure_cost_s)
 
-    def guard(self, settings: Mapping[str, Any]) -> SuccessPredictor:
-        """The check refinement uses, from a scenario's ``min_success_probability``,
-        ``failure_margins``, ``laplace`` and ``failure_cost_s``."""
-        return self.predictor(float(settings.get("min_success_probability", 0.5)), settings.get("failure_margins"),
-                              bool(settings.get("laplace", False)), float(settings.get("failure_cost_s", 0.0)))
+    def guard(self, settings: Any, priced: bool = True) -> SuccessPredictor:
+        """The check refinement uses, from a scenario's ``CheckSettings``; without ``priced``
+        it marks INVALID choices only, with it it also prices their risk."""
+        return self.predictor(settings.min_success_probability, settings.margins, settings.laplace,
+                              settings.failure_cost_s if priced else 0.0)
 
 
 def confusion_table(observed_success: np.ndarray, predicted_success: np.ndarray) -> pd.DataFrame:

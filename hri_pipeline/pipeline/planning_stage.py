@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Mapping
+from typing import Any, Mapping
 
 from hydra.utils import get_class
 
@@ -77,16 +77,14 @@ def skill_parameters(ctx: RunContext) -> dict[str, tuple[str, ...]]:
     }
 
 
-def plan_task(ctx: RunContext, belief: Mapping[str, float]) -> PlannedTask:
-    """Plan the scenario's PDDL problem and instantiate it for ``belief``."""
-    pddl = ctx.scenario_settings.get("pddl")
-    if not pddl:
-        raise PlanStageError(f"scenario {ctx.scenario!r} has no `pddl:` section (domain, problem, bindings)")
-    problem_path = project_path(pddl["problem"])
+def plan_task(ctx: RunContext, pddl: Any, belief: Mapping[str, float]) -> PlannedTask:
+    """Plan the PDDL problem (``pddl``: its domain, problem and bindings files, see
+    ``PddlFiles``) and instantiate it for ``belief``."""
+    problem_path = project_path(pddl.problem)
     try:
-        result = plan_problem(str(project_path(pddl["domain"])), str(problem_path), planner=ctx.planner)
+        result = plan_problem(str(project_path(pddl.domain)), str(problem_path), planner=ctx.planner)
         links = derive_causal_links(result)
-        bindings = load_bindings(str(project_path(pddl["bindings"])))
+        bindings = load_bindings(str(project_path(pddl.bindings)))
         skills = skill_parameters(ctx)
         plan = instantiate(result, bindings, belief, skills, links=links)
     except UnsolvableProblemError as error:
@@ -96,9 +94,9 @@ def plan_task(ctx: RunContext, belief: Mapping[str, float]) -> PlannedTask:
     return PlannedTask(result, links, plan, bindings, skills)
 
 
-def run_plan_stage(ctx: RunContext, belief: Mapping[str, float]) -> PlannedTask:
+def run_plan_stage(ctx: RunContext, pddl: Any, belief: Mapping[str, float]) -> PlannedTask:
     """Print and log the plan with causal links (Fig. 7) and the instantiated sequence (Fig. 8)."""
-    task = plan_task(ctx, belief)
+    task = plan_task(ctx, pddl, belief)
     text = task.describe()
     print(text)
     ctx.tracker.log_text(text, "plan/plan.txt")

@@ -28,19 +28,26 @@ may offer ``relaxed() -> Validity | None``: a weaker check for when no point pas
 and ``assess(columns) -> (mask, seconds)``: the mask and the expected time a failure costs
 (its probability times its price), which the objective adds to the predicted durations."""
 
-MODES = ("greedy", "refined", "chain")
+WINDOWS = ("greedy", "refined", "chain")
 
 
-def window(mode: str, step: int, n_steps: int) -> tuple[int, ...]:
-    """The steps whose predicted durations are summed when optimising at ``step``:
-    greedy = the current action only, refined = current and next, chain = all remaining."""
-    if mode == "greedy":
-        return (step,)
-    if mode == "refined":
-        return tuple(range(step, min(step + 2, n_steps)))
-    if mode == "chain":
-        return tuple(range(step, n_steps))
-    raise ValueError(f"refinement mode must be one of {MODES}, got {mode!r}")
+def window(mode: str, step: int, inserted: Sequence[bool]) -> tuple[int, ...]:
+    """The steps whose predicted durations are summed when optimising at ``step``: greedy =
+    the current action only, refined = current and next, chain = all remaining. ``inserted``
+    marks the plan's asserted subgoal legs: a leg belongs to the action it serves, so greedy
+    at a leg also sums the action after it, and refined the action after that."""
+    n_steps = len(inserted)
+    if mode not in WINDOWS:
+        raise ValueError(f"refinement mode must be one of {WINDOWS}, got {mode!r}")
+    actions = [k for k in range(step, n_steps) if not inserted[k]]
+    wanted = {"greedy": 1, "refined": 2, "chain": len(actions)}[mode]
+    last = actions[wanted - 1] if len(actions) >= wanted and wanted > 0 else n_steps - 1
+    return tuple(range(step, last + 1))
+
+
+def checks_by_skill(plan: InstantiatedPlan, validity: Mapping[str, Validity]) -> tuple[Validity | None, ...]:
+    """Each step's failure check: the one of its skill, if any."""
+    return tuple(validity.get(step.skill) for step in plan.steps)
 
 
 def assessed(check: Validity, columns: Mapping[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
@@ -61,7 +68,8 @@ class ChainObjective:
     predictors: Mapping[str, Predictor]
     steps: tuple[int, ...]
     start_overrides: Mapping[int, Mapping[str, float]] = field(default_factory=dict)
-    validity: Mapping[str, Validity] = field(default_factory=dict)
+    checks: tuple[Validity | None, ...] = ()
+    """The failure check of each plan step (None: unchecked); empty: no step is checked."""
     constrained_steps: tuple[int, ...] = ()
     """Steps whose failure models must accept the point although their durations are not
     summed (greedy mode still may not pick a stand pose from which the next step fails)."""
@@ -70,6 +78,8 @@ class ChainObjective:
         missing = sorted({self.plan.steps[k].skill for k in self.steps} - set(self.predictors))
         if missing:
             raise KeyError(f"no duration model for skills {missing} of the plan")
+        if self.checks and len(self.checks) != len(self.plan.steps):
+            raise ValueError(f"{len(self.checks)} failure checks for a plan of {len(self.plan.steps)} steps")
 
     def step_columns(self, X: np.ndarray) -> list[dict[str, np.ndarray]]:
         per_step = self.plan.parameters_for_batch(np.atleast_2d(X))
@@ -78,12 +88,12 @@ class ChainObjective:
                 per_step[k][name] = np.full(len(X), float(value))
         return per_step
 
-    def checks(self, columns: list[dict[str, np.ndarray]], n: int) -> tuple[np.ndarray, np.ndarray]:
+    def assess(self, columns: list[dict[str, np.ndarray]], n: int) -> tuple[np.ndarray, np.ndarray]:
         """True where every checked step's failure model predicts success, and the expected
         seconds lost to failures (checks that price them, see ``Validity``)."""
         ok, risk_s = np.ones(n, dtype=bool), np.zeros(n)
         for k in sorted(set(self.steps) | set(self.constrained_steps)):
-            check = self.validity.get(self.plan.steps[k].skill)
+            check = self.checks[k] if self.checks else None
             if check is not None:
                 passed, cost_s = assessed(check, columns[k])
                 ok &= passed
@@ -104,8 +114,8 @@ class ChainObjective:
                 raise ValueError(f"duration model of {skill!r} predicted non-finite values")
             out[:, j] = predicted
         risk_s = np.zeros(len(X))
-        if self.validity:
-            ok, risk_s = self.checks(columns, len(X))
+        if any(c is not None for c in self.checks):
+            ok, risk_s = self.assess(columns, len(X))
             out[~ok] = np.inf
         return out, risk_s
 
@@ -120,13 +130,19 @@ class Refinement:
     """The optimiser's choice at one step of execution."""
 
     step: int
-    mode: str
+    steps: tuple[int, ...]
     values: np.ndarray
     predicted_s: np.ndarray
     wall_time_s: float
     result: OptimizeResult | None
     relaxations: int = 0
     """How often the failure models' checks were relaxed before a valid point was found."""
+
+    @property
+    def valid(self) -> bool:
+        """Whether the chosen point passes the (possibly relaxed) failure checks; a step with
+        nothing to choose is valid."""
+        return self.result is None or self.result.valid
 
 
 @dataclass(frozen=True)
@@ -144,16 +160,16 @@ class AllChecks:
         return np.logical_and.reduce([v[0] for v in verdicts]), np.maximum.reduce([v[1] for v in verdicts])
 
     def relaxed(self) -> "AllChecks | None":
-        weaker = relaxed(dict(enumerate(self.checks)))
-        return AllChecks(tuple(weaker.values())) if weaker is not None else None
+        weaker = relaxed(self.checks)
+        return AllChecks(tuple(c for c in weaker if c is not None)) if weaker is not None else None
 
 
-def relaxed(validity: Mapping[Any, Validity]) -> dict[Any, Validity] | None:
+def relaxed(checks: Sequence[Validity | None]) -> tuple[Validity | None, ...] | None:
     """Each check's next weaker form (see ``Validity``), or None when none can be relaxed."""
-    weaker = {skill: getattr(check, "relaxed", lambda: None)() for skill, check in validity.items()}
-    if all(w is None for w in weaker.values()):
+    weaker = [getattr(check, "relaxed", lambda: None)() if check is not None else None for check in checks]
+    if all(w is None for w in weaker):
         return None
-    return {skill: w if w is not None else validity[skill] for skill, w in weaker.items()}
+    return tuple(w if w is not None else c for w, c in zip(weaker, checks))
 
 
 def bounds_with_fixed(plan: InstantiatedPlan, fixed: Mapping[str, float]) -> Bounds:
@@ -185,19 +201,18 @@ def step_problem(
     plan: InstantiatedPlan,
     predictors: Mapping[str, Predictor],
     step: int,
-    mode: str,
+    steps: tuple[int, ...],
     fixed: Mapping[str, float],
     start_override: Mapping[str, float] | None = None,
-    validity: Mapping[str, Validity] | None = None,
+    checks: tuple[Validity | None, ...] = (),
 ) -> StepProblem:
-    """The free parameters that matter for the window of ``step``, and their objective; other
-    free parameters keep the midpoint of their range (they are refined when their own step
-    comes), executed ones stay ``fixed``."""
-    steps = window(mode, step, len(plan.steps))
+    """The free parameters that matter for the window ``steps`` of ``step``, and their
+    objective; other free parameters keep the midpoint of their range (they are refined when
+    their own step comes), ``fixed`` ones (executed, or fixed by the mode) keep their value."""
     bounds = bounds_with_fixed(plan, fixed)
     wanted = relevant_free(plan, steps) - set(fixed)
     constrained = tuple(k for k, s in enumerate(plan.steps) if k >= step and set(s.free.values()) & wanted)
-    objective = ChainObjective(plan, predictors, steps, {step: dict(start_override or {})}, dict(validity or {}), constrained)
+    objective = ChainObjective(plan, predictors, steps, {step: dict(start_override or {})}, tuple(checks), constrained)
     mid = (bounds.low + bounds.high) / 2.0
     low = np.where([n in wanted for n in plan.free_names], bounds.low, mid)
     high = np.where([n in wanted for n in plan.free_names], bounds.high, mid)
@@ -208,44 +223,43 @@ def refine_step(
     plan: InstantiatedPlan,
     predictors: Mapping[str, Predictor],
     step: int,
-    mode: str,
+    steps: tuple[int, ...],
     optimizer: Any,
     rng: np.random.Generator,
     fixed: Mapping[str, float],
     start_override: Mapping[str, float] | None = None,
-    validity: Mapping[str, Validity] | None = None,
+    checks: tuple[Validity | None, ...] = (),
+    relax: bool = True,
 ) -> Refinement:
-    """Optimise the free parameters that matter for the window of ``step`` (``step_problem``)."""
-    problem = step_problem(plan, predictors, step, mode, fixed, start_override, validity)
+    """Optimise the free parameters that matter for the window ``steps`` of ``step``
+    (``step_problem``). When no candidate passes the failure checks and ``relax``, the checks
+    are relaxed step by step (see ``Validity``) and the best point that passes is taken; the
+    result says whether the chosen point is valid."""
+    problem = step_problem(plan, predictors, step, steps, fixed, start_override, checks)
     objective = problem.objective
     if not problem.wanted:  # nothing to choose: the duration models' prediction, whatever the checks say
-        unchecked = replace(objective, validity={})
-        return Refinement(step, mode, problem.mid, unchecked.per_step(problem.mid[None, :])[0], 0.0, None)
+        unchecked = replace(objective, checks=())
+        return Refinement(step, steps, problem.mid, unchecked.per_step(problem.mid[None, :])[0], 0.0, None)
     started = time.perf_counter()
     result = optimizer.minimize(objective, problem.bounds, rng)
     relaxations = 0
-    while not result.valid and (weaker := relaxed(objective.validity)) is not None:
+    while relax and not result.valid and (weaker := relaxed(objective.checks)) is not None:
         # no candidate passes the failure models: rather than run an arbitrary point, ask less
         # of them (e.g. drop the margins, then the certainty) and take the best of what passes
-        objective = replace(objective, validity=weaker)
+        objective = replace(objective, checks=weaker)
         result = optimizer.minimize(objective, problem.bounds, rng)
         relaxations += 1
     wall = time.perf_counter() - started
     values = np.asarray(result.x, dtype=float)
-    return Refinement(step, mode, values, objective.per_step(values[None, :])[0], wall, result, relaxations)
+    return Refinement(step, steps, values, objective.per_step(values[None, :])[0], wall, result, relaxations)
 
 
-def has_valid_choice(
-    plan: InstantiatedPlan,
-    predictors: Mapping[str, Predictor],
-    step: int,
-    optimizer: Any,
-    rng: np.random.Generator,
-    validity: Mapping[str, Validity],
-) -> bool:
-    """Whether the optimiser finds free parameters for ``step`` and the next (the refined
-    window) that pass every failure check, without relaxing them."""
-    problem = step_problem(plan, predictors, step, "refined", {}, None, validity)
-    if not problem.wanted:
-        return bool(np.isfinite(problem.objective.per_step(problem.mid[None, :])).all())
-    return bool(optimizer.minimize(problem.objective, problem.bounds, rng).valid)
+def passes(plan: InstantiatedPlan, predictors: Mapping[str, Predictor], step: int, values: np.ndarray,
+           start_override: Mapping[str, float], checks: tuple[Validity | None, ...]) -> bool:
+    """Whether the step's failure check accepts ``values`` from the observed start (a step with
+    nothing left to choose that is predicted to fail is one to assert a subgoal before)."""
+    check = checks[step] if checks else None
+    if check is None:
+        return True
+    columns = ChainObjective(plan, predictors, (), {step: dict(start_override)}).step_columns(values[None, :])[step]
+    return bool(assessed(check, columns)[0][0])

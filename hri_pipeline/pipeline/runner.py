@@ -6,39 +6,41 @@ import importlib
 import sys
 from typing import Callable, Sequence
 
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
 from hri_pipeline.pipeline.config_checks import check_config
 from hri_pipeline.pipeline.context import RunContext
 from hri_pipeline.pipeline.context_builder import build_context, flatten
 from hri_pipeline.pipeline.errors import ConfigError, PipelineError
+from hri_pipeline.pipeline.scenario_settings import load_scenario
 
-SCENARIO_KINDS = {
+SCENARIO_HANDLERS = {
     "action_models": "hri_pipeline.pipeline.scenarios.action_models",
-    "refinement": "hri_pipeline.pipeline.scenarios.refinement",
-    "assertion": "hri_pipeline.pipeline.scenarios.assertion",
+    "execution": "hri_pipeline.pipeline.scenarios.execution",
 }
 
 
 def scenario_handler(kind: str) -> Callable[[RunContext, Sequence[str]], None]:
-    if kind not in SCENARIO_KINDS:
-        raise ConfigError(f"scenario.kind={kind!r} is unknown; known kinds: {sorted(SCENARIO_KINDS)}")
-    return importlib.import_module(SCENARIO_KINDS[kind]).run
+    return importlib.import_module(SCENARIO_HANDLERS[kind]).run
 
 
 def run(cfg: DictConfig) -> None:
     """Run one composed configuration; raises PipelineError subclasses for user errors."""
     check_config(cfg)
-    handler = scenario_handler(str(cfg.scenario.kind))
-    stages = list(cfg.stages if cfg.stages is not None else cfg.scenario.stages)
-    allowed = list(cfg.scenario.stages)
-    unknown = [s for s in stages if s not in allowed]
+    scenario = load_scenario(OmegaConf.to_container(cfg.scenario, resolve=True))
+    robot = str(cfg.robot.name)
+    if scenario.robots is not None and robot not in scenario.robots:
+        needed = " or ".join(f"robot={r}" for r in scenario.robots)
+        raise ConfigError(f"scenario {scenario.name!r} needs {needed}, got robot={robot}")
+    stages = list(cfg.stages if cfg.stages is not None else scenario.stages)
+    unknown = [s for s in stages if s not in scenario.stages]
     if unknown:
-        raise ConfigError(f"stages {unknown} are not stages of scenario {cfg.scenario.name!r}; it has {allowed}")
+        raise ConfigError(f"stages {unknown} are not stages of scenario {scenario.name!r}; it has {list(scenario.stages)}")
     try:
-        ctx = build_context(cfg)
+        ctx = build_context(cfg, scenario)
     except (KeyError, ValueError, TypeError) as error:
         raise ConfigError(f"invalid configuration: {error}") from error
+    handler = scenario_handler(scenario.kind)
     ctx.allow_training = "train" in stages
     with ctx.tracker.run(f"{ctx.robot}/{ctx.scenario}", tags={"robot": ctx.robot, "scenario": ctx.scenario}):
         ctx.tracker.log_params(flatten(cfg))

@@ -21,6 +21,8 @@ from typing import Any, Mapping
 import numpy as np
 
 SPLITS = {"train": 0, "test": 1, "eval": 2}
+DISTRIBUTION_KEYS = frozenset({"low", "high", "value", "like", "plus"})
+"""The keys of one parameter's distribution."""
 
 
 @dataclass(frozen=True)
@@ -50,6 +52,8 @@ def parse_sampler(spec: Mapping[str, Mapping[str, Any]], parameters: tuple[str, 
 
     def resolve(name: str, seen: tuple[str, ...] = ()) -> Distribution:
         entry = spec[name]
+        if not isinstance(entry, Mapping) or set(entry) - DISTRIBUTION_KEYS:
+            raise KeyError(f"sampler.{name} must be a distribution with keys among {sorted(DISTRIBUTION_KEYS)}, got {entry!r}")
         if "like" in entry:
             other = str(entry["like"])
             if other in seen or other not in spec:

@@ -1,24 +1,81 @@
 """Evaluation tasks: instantiated plans, one per episode.
 
 Planned scenarios sample a belief state per episode and instantiate the scenario's PDDL plan
-for it (the plan is searched once); the letters scenario builds its reach chains directly from
+for it (the plan is searched once); single-action scenarios bind one step to each random
+episode of the action's sampler; the letters scenario builds its reach chains directly from
 joint-space waypoints (no planner, as in the paper).
+
+Beliefs are written nested per object in scenario files (``robot: {x: .., y: ..}``) so that
+every value is reachable by a Hydra override (``scenario.task.belief_sampler.robot.x.low=-3``);
+``flatten_belief`` turns them into the dotted fields the bindings read (``robot.x``).
 """
 
 from __future__ import annotations
 
-from typing import Any, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
-from hri_pipeline.pipeline.sampling import episode_rng, parse_sampler, sample_parameters
+from hri_pipeline.pipeline.sampling import DISTRIBUTION_KEYS, episode_rng, parse_sampler, sample_parameters
 from hri_pipeline.planning import FreeParameter, InstantiatedPlan, InstantiatedStep, StepParameter
 
+MAX_BELIEF_DRAWS = 1000
 
-def sample_beliefs(sampler: Mapping[str, Mapping[str, Any]], seed: int, n: int) -> list[dict[str, float]]:
-    """``n`` belief states, episode ``i`` seeded by ``(seed, "eval", i)``."""
-    distributions = parse_sampler(sampler, tuple(sampler))
-    return [sample_parameters(distributions, episode_rng(seed, "eval", i)) for i in range(n)]
+
+@dataclass(frozen=True)
+class EpisodeTask:
+    """One evaluation episode: its plan, and how its world is laid out (``belief`` for
+    ``apply_belief`` scenarios; ``setup``: a skill and parameters whose ``reset_to`` starts it;
+    neither: the first step's ``reset_to``)."""
+
+    episode: int
+    plan: InstantiatedPlan
+    belief: Mapping[str, float] | None = None
+    setup: tuple[str, Mapping[str, float]] | None = None
+
+
+def flatten_belief(nested: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+    """``{robot: {x: 1}}`` -> ``{"robot.x": 1}``; a sampler's distributions (mappings of
+    ``low``/``high``/``value``/``like``/``plus``) are leaves."""
+    out: dict[str, Any] = {}
+    for key, value in nested.items():
+        name = f"{prefix}.{key}" if prefix else str(key)
+        if isinstance(value, Mapping) and value and not set(value) <= DISTRIBUTION_KEYS:
+            out.update(flatten_belief(value, name))
+        else:
+            out[name] = value
+    return out
+
+
+def sample_beliefs(
+    sampler: Mapping[str, Any],
+    seed: int,
+    episodes: Sequence[int],
+    is_physical: Callable[[Mapping[str, float]], bool] | None = None,
+) -> list[dict[str, float]]:
+    """One belief state per episode id, episode ``i`` drawn from ``(seed, "eval", i)``;
+    a belief that ``is_physical`` rejects (the ball inside the robot) is redrawn from the same
+    generator, so episode ``i`` stays a function of its seed."""
+    flat = flatten_belief(sampler)
+    distributions = parse_sampler(flat, tuple(flat))
+    beliefs = []
+    for i in episodes:
+        rng = episode_rng(seed, "eval", i)
+        for _ in range(MAX_BELIEF_DRAWS):
+            belief = sample_parameters(distributions, rng)
+            if is_physical is None or is_physical(belief):
+                break
+        else:
+            raise RuntimeError(f"belief sampler: no physical start in {MAX_BELIEF_DRAWS} draws for episode {i}")
+        beliefs.append(belief)
+    return beliefs
+
+
+def bound_plan(skill: str, params: Mapping[str, float], order: Sequence[str]) -> InstantiatedPlan:
+    """A one-step plan with every parameter bound (a single action's random episode)."""
+    step = InstantiatedStep(0, skill, skill, ("start", "goal"), tuple(StepParameter(p, value=float(params[p])) for p in order))
+    return InstantiatedPlan((step,), ())
 
 
 def waypoint_velocity_range(q_before: float, q: float, q_after: float, limit: float, eps: float = 1e-6) -> tuple[float, float] | None:
@@ -102,12 +159,11 @@ def box_to_joint_space(stroke: Sequence[Sequence[float]], box: Mapping[str, Sequ
     return [[q1_lo + u * (q1_hi - q1_lo), q2_lo + v * (q2_hi - q2_lo)] for u, v in stroke]
 
 
-def letter_waypoints(stroke: Sequence[Sequence[float]], space: Mapping[str, Any]) -> list[list[float]]:
+def letter_waypoints(stroke: Sequence[Sequence[float]], space: Any) -> list[list[float]]:
     """Joint waypoints of a letter: ``space.kind`` is ``joint`` (a box in joint space) or
-    ``pen`` (a square on the table, through inverse kinematics)."""
-    kind = space.get("kind")
-    if kind == "joint":
-        return box_to_joint_space(stroke, space["box"])
-    if kind == "pen":
-        return pen_to_joint_space(stroke, space["link_lengths_m"], space["origin_m"], space["size_m"], space.get("elbow", "up"))
-    raise ValueError(f"letter_space.kind must be 'joint' or 'pen', got {kind!r}")
+    ``pen`` (a square on the table, through inverse kinematics); see ``LetterSpace``."""
+    if space.kind == "joint":
+        return box_to_joint_space(stroke, space.box)
+    if space.kind == "pen":
+        return pen_to_joint_space(stroke, space.link_lengths_m, space.origin_m, space.size_m, space.elbow)
+    raise ValueError(f"letter space kind must be 'joint' or 'pen', got {space.kind!r}")

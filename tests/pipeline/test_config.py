@@ -1,13 +1,17 @@
 """Every option of every config group composes; bad values fail before any work starts."""
 
+import re
 import subprocess
 import sys
 
 import pytest
 from hydra.utils import instantiate
+from omegaconf import OmegaConf
 
 from hri_pipeline.pipeline.config_checks import check_config
 from hri_pipeline.pipeline.errors import ConfigError
+from hri_pipeline.pipeline.scenario_settings import load_scenario
+from hri_pipeline.pipeline.tasks import flatten_belief
 from tests.conftest import CONF, compose_config
 
 GROUPS = ["robot", "scenario", "learner", "classifier", "optimizer", "planner", "tracking"]
@@ -22,6 +26,8 @@ def test_every_group_option_composes_and_passes_checks(group, option):
     cfg = compose_config([f"{group}={option}"])
     check_config(cfg)
     assert cfg[group] is not None
+    if group == "scenario":  # every scenario file reads into its typed settings
+        assert load_scenario(OmegaConf.to_container(cfg.scenario, resolve=True)).name == option
 
 
 @pytest.mark.parametrize("option", options("learner") + options("classifier"))
@@ -85,10 +91,33 @@ def test_an_action_may_name_its_own_failure_classifier():
 
 @pytest.mark.parametrize("override,message", [
     ("scenario.first_episode=-1", "scenario.first_episode must be >= 0"),
-    ("scenario.failure_cost_s=-30", "scenario.failure_cost_s must be >= 0"),
-    ("scenario.subgoal.min_success_probability=high", "scenario.subgoal.min_success_probability must be a number"),
-    ("scenario.leg_subgoal.max_extra=-1", "scenario.leg_subgoal.max_extra must be >= 0"),
+    ("scenario.checks.approach_ball.failure_cost_s=-30", "scenario.checks.approach_ball.failure_cost_s must be >= 0"),
+    ("scenario.checks.approach_ball.min_success_probability=high", "scenario.checks.approach_ball.min_success_probability must be a number"),
+    ("scenario.checks.approach_ball.min_success_probability=1.5", "scenario.checks.approach_ball.min_success_probability must be <= 1.0"),
+    ("scenario.assertions.approach.leg_subgoals=-1", "scenario.assertions.approach.leg_subgoals must be >= 0"),
+    ("+scenario.min_sucess_probability=0.5", "scenario.min_sucess_probability is not a setting here"),
+    ("+scenario.checks.approach_ball.min_sucess_probability=0.5", "did you mean 'min_success_probability'"),
+    ("scenario.modes.with_assertion.assertion=approch", "assertion 'approch' is not one of the assertions"),
+    ("scenario.modes.with_assertion.parameters=lazy", "scenario.modes.with_assertion.parameters must be one of"),
+    ("scenario.baseline=greedy", "baseline 'greedy' is not one of the modes"),
+    ("scenario.retry_penalty_s=0", "scenario.retry_penalty_s must be > 0.0"),
 ])
-def test_bad_assertion_settings_are_named(override, message):
-    with pytest.raises(ConfigError, match=message.replace(".", r"\.")):
-        check_config(compose_config(["robot=pioneer", "scenario=soccer_ball_approach", override]))
+def test_bad_scenario_settings_are_named(override, message):
+    cfg = compose_config(["robot=pioneer", "scenario=soccer_ball_approach", override])
+    with pytest.raises(ConfigError, match=re.escape(message)):
+        load_scenario(OmegaConf.to_container(cfg.scenario, resolve=True))
+
+
+def test_every_range_of_a_belief_sampler_is_one_override_away():
+    cfg = compose_config(["robot=b21", "scenario=kitchen_two_cups", "scenario.task.belief_sampler.table_b.y={low:-1.0,high:0.0}"])
+    scenario = load_scenario(OmegaConf.to_container(cfg.scenario, resolve=True))
+    assert flatten_belief(scenario.task.belief_sampler)["table_b.y"] == {"low": -1.0, "high": 0.0}
+
+
+@pytest.mark.parametrize("robot,scenario", [("pioneer", "kitchen_two_cups"), ("b21", "soccer_approach_dribble"), ("pioneer", "letters")])
+def test_cli_scenario_on_the_wrong_robot_fails_before_work_naming_the_robot_it_needs(tmp_path, robot, scenario):
+    needed = {"kitchen_two_cups": "b21", "soccer_approach_dribble": "pioneer", "letters": "powercube"}[scenario]
+    result = run_cli(f"robot={robot}", f"scenario={scenario}", f"data_dir={tmp_path / 'data'}", cwd=tmp_path)
+    assert result.returncode == 2
+    assert f"scenario '{scenario}' needs robot={needed}, got robot={robot}" in result.stderr
+    assert not (tmp_path / "data").exists() and not (tmp_path / "mlflow.db").exists()

@@ -1,9 +1,11 @@
-"""Paired evaluation on the real PowerCube arm: same seed -> same result for any worker count."""
+"""Executing modes on the real PowerCube arm: same seed -> same result for any worker count."""
 
 import numpy as np
 import pandas as pd
 
-from hri_pipeline.pipeline.evaluation import EpisodeJob, ExecutionSetup, outcomes_table, paired_comparison, run_parallel
+from hri_pipeline.pipeline.comparison import compare_modes
+from hri_pipeline.pipeline.evaluation import EpisodeJob, ExecutionSetup, outcomes_table, run_parallel
+from hri_pipeline.pipeline.modes import Mode
 from hri_pipeline.pipeline.tasks import letter_plan
 
 
@@ -23,7 +25,7 @@ SETUP = ExecutionSetup(
     skills={"reach": {"_target_": "hri_pipeline.skills.reach.Reach"}},
     optimizer={"_target_": "hri_pipeline.optimization.genetic.GeneticOptimizer"},
     predictors={"reach": profile_time},
-    validity={},
+    modes={"baseline": Mode("baseline", "fixed", value=0.0), "refined": Mode("refined", "refined")},
     seed=3,
 )
 LETTERS = [
@@ -35,7 +37,7 @@ LETTERS = [
 def jobs():
     out = []
     for i, plan in enumerate(LETTERS):
-        out.append(EpisodeJob(i, plan, "baseline", {n: 0.0 for n in plan.free_names}))
+        out.append(EpisodeJob(i, plan, "baseline"))
         out.append(EpisodeJob(i, plan, "refined"))
     return out
 
@@ -49,8 +51,10 @@ def test_same_results_for_one_and_two_workers():
 
 def test_refined_waypoint_velocities_draw_faster_than_stopping():
     table = outcomes_table(run_parallel(SETUP, jobs(), workers=1, label="t", show_progress=False))
-    comparison = paired_comparison(table, "baseline", "refined")
-    assert comparison.n == 2
-    assert comparison.mean_refined_s < comparison.mean_baseline_s
+    comparison = compare_modes(table, "baseline", "refined", retry_penalty_s=5.0)
+    assert comparison.n == comparison.n_paired == 2
+    assert comparison.t_mode_s < comparison.t_baseline_s and comparison.improvement > 0
+    baseline = table.loc[table["mode"] == "baseline"].filter(like="free.").to_numpy()
+    assert (baseline[np.isfinite(baseline)] == 0.0).all()  # zero waypoint velocities
     refined = table[table["mode"] == "refined"]
     assert (refined.filter(like="free.").abs().to_numpy() > 0.05).any()

@@ -11,6 +11,8 @@ import yaml
 from hydra.utils import instantiate
 
 from hri_pipeline.pipeline.execution import execute_plan
+from hri_pipeline.pipeline.modes import Mode
+from hri_pipeline.pipeline.tasks import flatten_belief
 from hri_pipeline.planning import instantiate as instantiate_plan
 from hri_pipeline.planning import load_bindings, plan_problem
 from tests.conftest import REPO, compose_config
@@ -36,7 +38,7 @@ def _stand(belief: dict, table: str, items: list[str]) -> dict[str, float]:
 def test_two_cup_plan_delivers_both_cups(b21):
     world, skills = b21
     scenario = yaml.safe_load((REPO / "scenarios" / "kitchen_two_cups.yaml").read_text())
-    belief = {k: float(v) for k, v in scenario["example_belief"].items()}
+    belief = {k: float(v) for k, v in flatten_belief(scenario["task"]["example_belief"]).items()}
     planned = plan_problem(KITCHEN / "domain.pddl", KITCHEN / "two_cups.pddl")
     parameters = {name: tuple(skill.parameter_names) for name, skill in skills.items()}
     plan = instantiate_plan(planned, load_bindings(KITCHEN / "bindings.yaml"), belief, parameters)
@@ -44,8 +46,8 @@ def test_two_cup_plan_delivers_both_cups(b21):
     values = {name: stands[name.split(".")[0]][name.split(".")[1]] for name in plan.free_names}
     zero = {name: (lambda columns: np.zeros(len(next(iter(columns.values()))))) for name in skills}
 
-    outcome = execute_plan(world, skills, plan, zero, "baseline", None, np.random.default_rng(3),
-                           np.random.default_rng(4), baseline=values, belief=belief)
+    outcome = execute_plan(world, skills, plan, Mode("stands", "fixed"), zero, None, np.random.default_rng(3),
+                           np.random.default_rng(4), pinned=values, belief=belief)
 
     assert [s.skill for s in outcome.steps] == ["goto_pose", "pick_up", "goto_pose", "put_down"] * 2
     assert outcome.success, [(s.skill, s.failure) for s in outcome.steps]

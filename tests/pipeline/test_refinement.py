@@ -4,8 +4,15 @@ import numpy as np
 import pytest
 
 from hri_pipeline.optimization import GeneticOptimizer, GridOptimizer
-from hri_pipeline.pipeline.refinement import AllChecks, ChainObjective, refine_step, window
+from hri_pipeline.pipeline.refinement import AllChecks, ChainObjective, checks_by_skill, refine_step, window
 from hri_pipeline.planning import FreeParameter, InstantiatedPlan, InstantiatedStep, StepParameter
+
+
+def refine(plan, predictors, step, mode, optimizer, rng, fixed, validity=None):
+    """refine_step over ``mode``'s window of a plan without asserted subgoals, with the
+    checks of each step's skill."""
+    steps = window(mode, step, (False,) * len(plan.steps))
+    return refine_step(plan, predictors, step, steps, optimizer, rng, fixed, checks=checks_by_skill(plan, validity or {}))
 
 
 def two_step_plan():
@@ -22,12 +29,24 @@ PREDICTORS = {
 
 
 def test_windows():
-    assert window("greedy", 0, 3) == (0,)
-    assert window("refined", 0, 3) == (0, 1)
-    assert window("refined", 2, 3) == (2,)
-    assert window("chain", 1, 3) == (1, 2)
+    plain = (False,) * 3
+    assert window("greedy", 0, plain) == (0,)
+    assert window("refined", 0, plain) == (0, 1)
+    assert window("refined", 2, plain) == (2,)
+    assert window("chain", 1, plain) == (1, 2)
     with pytest.raises(ValueError, match="mode"):
-        window("lazy", 0, 2)
+        window("lazy", 0, (False, False))
+
+
+def test_an_asserted_leg_belongs_to_the_action_it_serves():
+    """Plan leg, approach, dribble (the leg asserted): greedy at the leg also sums the
+    approach, refined the dribble too; from the approach on, the windows are the plain ones."""
+    roles = (True, False, False)
+    assert window("greedy", 0, roles) == (0, 1)
+    assert window("refined", 0, roles) == (0, 1, 2)
+    assert window("refined", 1, roles) == (1, 2)
+    assert window("greedy", 1, roles) == (1,)
+    assert window("refined", 0, (True, True, False, False)) == (0, 1, 2, 3)
 
 
 def test_chain_objective_sums_steps_sharing_the_free_parameter():
@@ -39,8 +58,8 @@ def test_chain_objective_sums_steps_sharing_the_free_parameter():
 def test_refined_choice_beats_greedy_in_predicted_chain_cost(optimizer):
     plan = two_step_plan()
     rng = np.random.default_rng(0)
-    greedy = refine_step(plan, PREDICTORS, 0, "greedy", optimizer, rng, fixed={})
-    refined = refine_step(plan, PREDICTORS, 0, "refined", optimizer, rng, fixed={})
+    greedy = refine(plan, PREDICTORS, 0, "greedy", optimizer, rng, fixed={})
+    refined = refine(plan, PREDICTORS, 0, "refined", optimizer, rng, fixed={})
     assert greedy.values[0] == pytest.approx(0.0, abs=0.02)
     assert refined.values[0] == pytest.approx(2.0, abs=0.02)
     chain = ChainObjective(plan, PREDICTORS, (0, 1))
@@ -55,22 +74,22 @@ def test_refined_never_predicts_worse_than_greedy_on_random_problems():
         plan = two_step_plan()
         chain = ChainObjective(plan, predictors, (0, 1))
         opt = GeneticOptimizer()
-        greedy = refine_step(plan, predictors, 0, "greedy", opt, np.random.default_rng(2), fixed={})
-        refined = refine_step(plan, predictors, 0, "refined", opt, np.random.default_rng(2), fixed={})
+        greedy = refine(plan, predictors, 0, "greedy", opt, np.random.default_rng(2), fixed={})
+        refined = refine(plan, predictors, 0, "refined", opt, np.random.default_rng(2), fixed={})
         assert chain(refined.values[None])[0] <= chain(greedy.values[None])[0] + 1e-6
 
 
 def test_invalid_regions_are_avoided():
     plan = two_step_plan()
     validity = {"second": lambda c: c["a"] < 1.0}  # the failure model forbids starting at a >= 1
-    refined = refine_step(plan, PREDICTORS, 0, "refined", GridOptimizer(points_per_dim=601), np.random.default_rng(0), {}, validity=validity)
+    refined = refine(plan, PREDICTORS, 0, "refined", GridOptimizer(points_per_dim=601), np.random.default_rng(0), {}, validity=validity)
     assert refined.values[0] < 1.0
     assert refined.values[0] == pytest.approx(1.0, abs=0.02)  # the best valid point is on the border
 
 
 def test_pinned_subgoals_and_observed_start_are_respected():
     plan = two_step_plan()
-    at_second = refine_step(plan, PREDICTORS, 1, "refined", GeneticOptimizer(), np.random.default_rng(0), fixed={"p2.a": -1.0})
+    at_second = refine(plan, PREDICTORS, 1, "refined", GeneticOptimizer(), np.random.default_rng(0), fixed={"p2.a": -1.0})
     assert at_second.values[0] == pytest.approx(-1.0)
     assert at_second.predicted_s[0] == pytest.approx(1 + 2 * 3.0)
 
@@ -91,7 +110,7 @@ def test_greedy_choice_respects_the_next_steps_failure_model():
     next step is predicted to fail."""
     plan = two_step_plan()
     validity = {"second": lambda c: c["a"] > 1.0}
-    greedy = refine_step(plan, PREDICTORS, 0, "greedy", GridOptimizer(points_per_dim=601), np.random.default_rng(0), {}, validity=validity)
+    greedy = refine(plan, PREDICTORS, 0, "greedy", GridOptimizer(points_per_dim=601), np.random.default_rng(0), {}, validity=validity)
     assert greedy.values[0] == pytest.approx(1.0, abs=0.02)  # as straight as allowed
 
 
@@ -112,12 +131,12 @@ def test_refinement_relaxes_the_failure_checks_when_no_point_passes():
     plan = two_step_plan()
     grid = GridOptimizer(points_per_dim=601)
     validity = {"second": _Relaxable(2, lambda c: c["a"] < 1.0)}
-    refined = refine_step(plan, PREDICTORS, 0, "refined", grid, np.random.default_rng(0), {}, validity=validity)
+    refined = refine(plan, PREDICTORS, 0, "refined", grid, np.random.default_rng(0), {}, validity=validity)
     assert refined.relaxations == 2 and refined.result.valid
     assert refined.values[0] == pytest.approx(1.0, abs=0.02)  # the best point the relaxed check accepts
-    never = refine_step(plan, PREDICTORS, 0, "refined", grid, np.random.default_rng(0), {},
+    never = refine(plan, PREDICTORS, 0, "refined", grid, np.random.default_rng(0), {},
                         validity={"second": lambda c: np.zeros(len(c["a"]), dtype=bool)})
-    assert never.relaxations == 0 and not never.result.valid and np.isinf(never.predicted_s).all()
+    assert never.relaxations == 0 and not never.valid and np.isinf(never.predicted_s).all()
 
 
 class _Priced:
@@ -133,10 +152,10 @@ class _Priced:
 def test_priced_failures_pull_the_choice_towards_safer_points_and_stay_out_of_durations():
     plan = two_step_plan()
     grid = GridOptimizer(points_per_dim=601)
-    priced = refine_step(plan, PREDICTORS, 0, "refined", grid, np.random.default_rng(0), {}, validity={"second": _Priced()})
+    priced = refine(plan, PREDICTORS, 0, "refined", grid, np.random.default_rng(0), {}, validity={"second": _Priced()})
     # cost 1 + |a| + 1 + 2 |a - 2| + 2.5 |a|: the risk outweighs the second step's pull towards a = 2
     assert priced.values[0] == pytest.approx(0.0, abs=0.02)
-    objective = ChainObjective(plan, PREDICTORS, (0, 1), validity={"second": _Priced()})
+    objective = ChainObjective(plan, PREDICTORS, (0, 1), checks=checks_by_skill(plan, {"second": _Priced()}))
     x = np.array([[2.0]])
     np.testing.assert_allclose(objective.per_step(x), [[3.0, 1.0]])  # durations only
     np.testing.assert_allclose(objective(x), [3.0 + 1.0 + 5.0])
@@ -152,12 +171,12 @@ def test_all_checks_pass_where_each_does_price_the_larger_risk_and_relax_togethe
     weaker = both.relaxed()
     assert weaker.relaxed() is None  # the priced check cannot be relaxed, the other only once
     assert weaker({"a": np.array([0.0, 1.0])}).tolist() == [False, True]
-    refined = refine_step(plan, PREDICTORS, 0, "refined", grid, np.random.default_rng(0), {}, validity={"second": both})
+    refined = refine(plan, PREDICTORS, 0, "refined", grid, np.random.default_rng(0), {}, validity={"second": both})
     assert refined.relaxations == 1 and refined.values[0] == pytest.approx(0.5, abs=0.02)  # a > 0.5, least risk
 
 
 def test_a_step_with_nothing_to_choose_reports_its_duration_model_whatever_the_checks():
     plan = InstantiatedPlan((InstantiatedStep(0, "second", "second", ("p2", "p3"), (StepParameter("a", value=0.0),)),), ())
     reject = {"second": lambda c: np.zeros(len(c["a"]), dtype=bool)}
-    choice = refine_step(plan, PREDICTORS, 0, "refined", GridOptimizer(), np.random.default_rng(0), {}, validity=reject)
+    choice = refine(plan, PREDICTORS, 0, "refined", GridOptimizer(), np.random.default_rng(0), {}, validity=reject)
     np.testing.assert_allclose(choice.predicted_s, [5.0])  # 1 + 2 |0 - 2|, not INVALID

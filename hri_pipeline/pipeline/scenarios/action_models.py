@@ -12,7 +12,7 @@ from hri_pipeline.pipeline.failure_models import ensure_failure_model
 
 
 def _selected_actions(ctx: RunContext) -> list[str]:
-    names = ctx.scenario_settings.get("actions") or [n for n, a in ctx.actions.items() if a.duration_model]
+    names = ctx.scenario_settings.actions or [n for n, a in ctx.actions.items() if a.duration_model]
     for name in names:
         ctx.action(name)  # unknown action -> KeyError naming the robot's actions
     return list(names)
@@ -25,11 +25,11 @@ def _hours_minutes(seconds: float) -> str:
 
 def table_one(ctx: RunContext, models: Sequence[TrainedModel]) -> pd.DataFrame:
     """The paper's Table I rows for this robot, with the paper's figures beside ours."""
-    paper = ctx.scenario_settings.get("paper", {}).get(ctx.robot, {})
+    paper = ctx.scenario_settings.paper.get(ctx.robot, {})
     rows = []
     for trained in models:
         m = trained.metrics
-        reference = paper.get(trained.action, {})
+        reference = paper.get(trained.action)
         rows.append(
             {
                 "robot": ctx.robot,
@@ -39,9 +39,9 @@ def table_one(ctx: RunContext, models: Sequence[TrainedModel]) -> pd.DataFrame:
                 "collection_time_h_mm": _hours_minutes(m["collect/sim_time_s"]),
                 "mae_s": round(m["train/mae_s"], 3),
                 "relative_mae_pct": round(100 * m["train/relative_mae"], 2),
-                "paper_n": reference.get("n"),
-                "paper_mae_s": reference.get("mae_s"),
-                "paper_relative_mae_pct": reference.get("relative_mae_pct"),
+                "paper_n": reference.n if reference else None,
+                "paper_mae_s": reference.mae_s if reference else None,
+                "paper_relative_mae_pct": reference.relative_mae_pct if reference else None,
                 "model_version": trained.version,
                 "reused": trained.reused,
             }
@@ -68,7 +68,7 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
             ctx.tracker.log_table(table, "tables/table_I.csv")
             print(f"\nTable I ({ctx.robot}, simulated):")
             print(table.to_string(index=False))
-        if ctx.scenario_settings.get("failure_models", True):
+        if ctx.scenario_settings.failure_models:
             _failure_models(ctx)
 
 

@@ -1,0 +1,172 @@
+"""What an execution scenario needs before its episodes run, built from its typed settings:
+the episodes' tasks, the duration predictors, the failure checks and the execution modes."""
+
+from __future__ import annotations
+
+from typing import Any, Callable, Mapping, Sequence
+
+from hydra.utils import get_class, instantiate
+
+from hri_pipeline.optimization import OPTIMIZERS
+from hri_pipeline.pipeline.action_models import ensure_duration_model
+from hri_pipeline.pipeline.assertion import SubgoalSpec
+from hri_pipeline.pipeline.collection import draw_episodes
+from hri_pipeline.pipeline.context import RunContext
+from hri_pipeline.pipeline.errors import ConfigError
+from hri_pipeline.pipeline.failure_models import TrainedClassifier, ensure_failure_model
+from hri_pipeline.pipeline.modes import Assertion, Mode
+from hri_pipeline.pipeline.planning_stage import plan_task
+from hri_pipeline.pipeline.refinement import Predictor, Validity
+from hri_pipeline.pipeline.scenario_settings import AssertionSettings, CheckSettings, ExecutionScenario, SubgoalSettings
+from hri_pipeline.pipeline.tasks import EpisodeTask, bound_plan, flatten_belief, letter_plan, letter_waypoints, sample_beliefs
+
+
+def episode_ids(s: ExecutionScenario) -> range:
+    return range(s.first_episode, s.first_episode + s.n_episodes)
+
+
+def skill_parameters(ctx: RunContext, skill: str) -> tuple[str, ...]:
+    return tuple(get_class(ctx.action(skill).collection.skill["_target_"]).parameter_names)
+
+
+def build_tasks(ctx: RunContext, s: ExecutionScenario) -> list[EpisodeTask]:
+    """One task per evaluation episode (letters: one per letter)."""
+    task = s.task
+    if task.letters is not None:
+        letters = task.letters
+        return [EpisodeTask(i, letter_plan(name, letter_waypoints(stroke, letters.space), letters.velocity_limits))
+                for i, (name, stroke) in enumerate(letters.strokes.items())]
+    if task.action is not None:
+        spec = ctx.action(task.action)
+        order = skill_parameters(ctx, task.action)
+        drawn = draw_episodes(spec.collection, "eval", episode_ids(s))
+        return [EpisodeTask(i, bound_plan(task.action, params, order), setup=(task.action, params))
+                for i, params in zip(episode_ids(s), drawn)]
+    planned = plan_task(ctx, task.pddl, flatten_belief(task.example_belief or {}))  # search once; the structure is belief-free
+    starts = None if task.apply_belief else PhysicalStarts(ctx, planned.instantiate_for)
+    try:
+        beliefs = sample_beliefs(task.belief_sampler or {}, ctx.seed, episode_ids(s), starts)
+    finally:
+        if starts is not None:
+            starts.close()
+    return [EpisodeTask(i, planned.instantiate_for(b), belief=b if task.apply_belief else None)
+            for i, b in zip(episode_ids(s), beliefs)]
+
+
+class PhysicalStarts:
+    """Belief -> whether the first step starts from a physical state: its skill's
+    ``start_is_valid`` after ``reset_to`` (the ball inside the robot is none); a skill without
+    that hook accepts every start."""
+
+    def __init__(self, ctx: RunContext, instantiate_for: Callable[[Mapping[str, float]], Any]) -> None:
+        self.ctx, self.instantiate_for = ctx, instantiate_for
+        self.skills: dict[str, Any] = {}
+        self.world: Any = None
+
+    def __call__(self, belief: Mapping[str, float]) -> bool:
+        plan = self.instantiate_for(belief)
+        first = plan.steps[0].skill
+        if first not in self.skills:
+            self.skills[first] = instantiate(dict(self.ctx.action(first).collection.skill), _convert_="all")
+        skill = self.skills[first]
+        if not hasattr(skill, "start_is_valid"):
+            return True
+        if self.world is None:
+            self.world = instantiate(dict(self.ctx.world), _convert_="all")
+        low, high = plan.bounds
+        skill.reset_to(self.world, plan.parameters_for((low + high) / 2.0)[0])
+        return bool(skill.start_is_valid(self.world))
+
+    def close(self) -> None:
+        if self.world is not None:
+            self.world.close()
+
+
+def predictors_for(ctx: RunContext, s: ExecutionScenario, skills: Sequence[str]) -> dict[str, Predictor]:
+    """Duration predictor per skill; ``models`` may let one action's model predict another
+    skill (approach_ball is goto_pose towards the ball) with feature overrides."""
+    out = {}
+    for skill in skills:
+        entry = s.models.get(skill)
+        trained = ensure_duration_model(ctx, ctx.action(entry.action if entry else skill))
+        features = None
+        if entry is not None and entry.features:
+            features = instantiate({**dict(ctx.action(trained.action).features), **dict(entry.features)}, _convert_="all")
+        out[skill] = trained.predictor(features)
+    return out
+
+
+def scenario_skills(tasks: Sequence[EpisodeTask], s: ExecutionScenario) -> list[str]:
+    """Every skill an episode may run: the tasks' and the asserted subgoals' legs."""
+    skills = {step.skill for t in tasks for step in t.plan.steps}
+    for name, mode in s.modes.items():
+        if mode.assertion is not None:
+            a = s.assertions[mode.assertion]
+            skills |= {a.subgoal.skill} | ({a.leg_subgoal.skill} if a.leg_subgoal else set())
+    return sorted(skills)
+
+
+def failure_checks(ctx: RunContext, s: ExecutionScenario, report: Callable[[TrainedClassifier], None]) -> dict[str, TrainedClassifier]:
+    """The tracked (or newly trained) failure model of every check of the scenario, by the
+    action it models; ``report`` sees each once."""
+    models: dict[str, TrainedClassifier] = {}
+    settings = list(s.checks.values()) + [c for a in s.assertions.values() for c in a.checks_from_subgoal.values()]
+    for check in settings:
+        if check.model not in models:
+            models[check.model] = ensure_failure_model(ctx, ctx.action(check.model))
+            report(models[check.model])
+    return models
+
+
+def _guard(models: Mapping[str, TrainedClassifier], check: CheckSettings, priced: bool) -> Validity:
+    return models[check.model].guard(check, priced)
+
+
+def _subgoal_spec(settings: SubgoalSettings) -> SubgoalSpec:
+    return SubgoalSpec(settings.skill, settings.goal_parameters, settings.start_parameters,
+                       {k: tuple(v) for k, v in settings.ranges.items()}, dict(settings.context), dict(settings.aligned),
+                       {k: (str(v[0]), float(v[1])) for k, v in settings.near.items()})
+
+
+def _assertion(ctx: RunContext, a: AssertionSettings, models: Mapping[str, TrainedClassifier], priced: bool) -> Assertion:
+    try:
+        subgoal = _subgoal_spec(a.subgoal)
+        leg = _subgoal_spec(a.leg_subgoal) if a.leg_subgoal is not None else None
+    except (KeyError, ValueError) as error:
+        raise ConfigError(f"scenario.assertions: {error}") from error
+    return Assertion(
+        before=a.before,
+        subgoal=subgoal,
+        subgoal_parameters=skill_parameters(ctx, subgoal.skill),
+        leg_subgoal=leg,
+        leg_parameters=skill_parameters(ctx, leg.skill) if leg is not None else (),
+        leg_subgoals=a.leg_subgoals,
+        checks_from_subgoal={skill: _guard(models, c, priced) for skill, c in a.checks_from_subgoal.items()},
+    )
+
+
+def build_modes(ctx: RunContext, s: ExecutionScenario, models: Mapping[str, TrainedClassifier]) -> dict[str, Mode]:
+    """The scenario's execution modes, with their failure checks priced or not."""
+    modes = {}
+    for name, m in s.modes.items():
+        priced = m.failures == "priced"
+        checks = {skill: _guard(models, c, priced) for skill, c in s.checks.items()}
+        assertion = _assertion(ctx, s.assertions[m.assertion], models, priced) if m.assertion else None
+        modes[name] = Mode(name, m.parameters, checks, assertion, m.value)
+    return modes
+
+
+def scenario_optimizer(ctx: RunContext, s: ExecutionScenario) -> dict[str, Any]:
+    """The run's optimizer config with the scenario's settings for that optimizer
+    (``optimizer_settings``: optimizer name -> constructor arguments)."""
+    unknown = sorted(set(s.optimizer_settings) - set(OPTIMIZERS))
+    if unknown:
+        raise ConfigError(f"scenario.optimizer_settings names unknown optimizers {unknown}; known: {sorted(OPTIMIZERS)}")
+    name = getattr(get_class(ctx.optimizer["_target_"]), "name", "")
+    spec = {**ctx.optimizer, **dict(s.optimizer_settings.get(name) or {})}
+    if name in s.optimizer_settings:
+        try:
+            instantiate(spec)
+        except Exception as error:  # hydra wraps the constructor's TypeError/ValueError
+            raise ConfigError(f"scenario.optimizer_settings.{name}: {error}") from error
+    return spec

@@ -1,0 +1,249 @@
+"""The scenario file as one typed structure: what a scenario may say, checked before any work.
+
+Two kinds of scenario exist:
+
+- ``action_models``: learn the robot's action models and report the paper's Table I;
+- ``execution``: execute a task (a PDDL problem, one action's random episodes, or letters) in
+  two or more named *execution modes* on the same episodes and compare them (Table III,
+  Sec. V). A mode says how free parameters are chosen, whether subgoal assertion is on (and
+  with which subgoal spec), and how failure models count.
+
+``load_scenario(mapping)`` reads a composed ``scenario`` node (plain values); a misspelt or
+unknown key, a value of the wrong type or out of its range is a ``ConfigError`` naming it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Literal, Mapping
+
+from hri_pipeline.pipeline.errors import ConfigError
+from hri_pipeline.pipeline.settings import NON_NEGATIVE, POSITIVE, PROBABILITY, Interval, bounded, load
+
+DEFAULT_EPISODES = 100
+
+
+@dataclass(frozen=True)
+class PaperRow:
+    """The paper's Table I row of one action, printed beside ours."""
+
+    n: int
+    mean_s: float
+    mae_s: float
+    relative_mae_pct: float
+
+
+@dataclass(frozen=True)
+class ActionModelsScenario:
+    """Learn (or reuse) the robot's duration models (and failure models); report Table I."""
+
+    name: str
+    kind: Literal["action_models"]
+    stages: tuple[str, ...]
+    robots: tuple[str, ...] | None = None
+    """The robots this scenario runs on (None: any)."""
+    actions: tuple[str, ...] | None = None
+    """The actions to learn (None: every action of the robot that has a duration model)."""
+    failure_models: bool = True
+    paper: Mapping[str, Mapping[str, PaperRow]] = field(default_factory=dict)
+    """robot -> action -> the paper's Table I row."""
+
+
+@dataclass(frozen=True)
+class PddlFiles:
+    domain: str
+    problem: str
+    bindings: str
+
+
+@dataclass(frozen=True)
+class LetterSpace:
+    """Where the unit-square letters are drawn: ``pen`` (on the table, by inverse kinematics)
+    or ``joint`` (a box in joint space)."""
+
+    kind: Literal["pen", "joint"]
+    box: Mapping[str, tuple[float, float]] = field(default_factory=dict)
+    link_lengths_m: tuple[float, float] = (0.35, 0.30)
+    origin_m: tuple[float, float] = (0.32, -0.12)
+    size_m: float = bounded(POSITIVE, 0.24)
+    elbow: Literal["up", "down"] = "up"
+
+
+@dataclass(frozen=True)
+class LettersTask:
+    """Letters drawn by the arm: a chain of ``reach`` steps through each letter's waypoints."""
+
+    strokes: Mapping[str, tuple[tuple[float, float], ...]]
+    space: LetterSpace
+    velocity_limits: tuple[float, ...] = bounded(POSITIVE)
+    """The free waypoint velocities lie within +- these per joint (rad/s)."""
+
+
+@dataclass(frozen=True)
+class TaskSettings:
+    """What is executed: exactly one of a PDDL problem (planned once, instantiated per sampled
+    belief), one action's random episodes (drawn from its sampler) or letters."""
+
+    pddl: PddlFiles | None = None
+    action: str | None = None
+    letters: LettersTask | None = None
+    belief_sampler: Mapping[str, Any] | None = None
+    """Nested per object: ``robot: {x: {low: -4, high: 4}, v: {value: 0}}``; see ``sampling``."""
+    example_belief: Mapping[str, Any] | None = None
+    """The belief the ``plan`` stage shows (nested like the sampler: ``robot: {x: 0.0}``)."""
+    apply_belief: bool = False
+    """Lay the world out from each episode's belief (else the first step's ``reset_to``)."""
+
+    def __post_init__(self) -> None:
+        given = [name for name in ("pddl", "action", "letters") if getattr(self, name) is not None]
+        if len(given) != 1:
+            raise ValueError(f"task needs exactly one of pddl, action or letters, got {given or 'none'}")
+        if self.pddl is not None and (self.belief_sampler is None or self.example_belief is None):
+            raise ValueError("task.pddl needs task.belief_sampler and task.example_belief")
+
+
+@dataclass(frozen=True)
+class ModelSettings:
+    """The duration model that predicts a skill: another action's model (``approach_ball`` is
+    goto_pose towards the ball), with feature-space overrides."""
+
+    action: str
+    features: Mapping[str, Any] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class CheckSettings:
+    """How a failure model guards a step. A point passes where the model is at least
+    ``min_success_probability`` sure, also with the parameters moved by ``margins``; with
+    ``laplace`` a leaf share s/n counts as (s+1)/(n+2). A mode with ``failures: priced`` adds
+    (1 - p) x ``failure_cost_s`` to the refinement objective."""
+
+    model: str
+    """The action whose failure model this is (``robot.actions.<model>``)."""
+    min_success_probability: float = bounded(PROBABILITY, 0.5)
+    laplace: bool = False
+    margins: Mapping[str, float] = bounded(NON_NEGATIVE, default_factory=dict)
+    failure_cost_s: float = bounded(NON_NEGATIVE, 0.0)
+
+
+@dataclass(frozen=True)
+class SubgoalSettings:
+    """How an asserted subgoal is built (``assertion.SubgoalSpec``)."""
+
+    skill: str
+    goal_parameters: tuple[str, ...]
+    start_parameters: tuple[str, ...]
+    ranges: Mapping[str, tuple[float, float]]
+    context: Mapping[str, str] = field(default_factory=dict)
+    aligned: Mapping[str, str] = field(default_factory=dict)
+    near: Mapping[str, tuple[str, float]] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class AssertionSettings:
+    """Subgoal assertion before steps of skill ``before``: when refinement finds no choice for
+    such a step that passes its failure checks, a ``subgoal`` is inserted before it; when the
+    leg to that subgoal has no passing choice either, up to ``leg_subgoals`` more subgoals
+    (``leg_subgoal``) are inserted before the leg. A step that starts at an asserted subgoal
+    must also pass ``checks_from_subgoal`` (models learned at such starts)."""
+
+    before: str
+    subgoal: SubgoalSettings
+    leg_subgoal: SubgoalSettings | None = None
+    leg_subgoals: int = bounded(NON_NEGATIVE, 1)
+    checks_from_subgoal: Mapping[str, CheckSettings] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class ModeSettings:
+    """An execution mode. ``parameters``: ``fixed`` (every free parameter of the task at
+    ``value``, clipped into its range; asserted subgoals are still refined), ``greedy`` (each
+    action optimised alone), ``refined`` (this action and the next) or ``chain`` (all
+    remaining). ``assertion``: the name of an ``assertions`` entry, or None. ``failures``:
+    ``hard`` (failure checks mark INVALID choices) or ``priced`` (also add (1 - p) x the
+    check's ``failure_cost_s`` to the objective)."""
+
+    parameters: Literal["fixed", "greedy", "refined", "chain"]
+    assertion: str | None = None
+    failures: Literal["hard", "priced"] = "priced"
+    value: float = 0.0
+
+
+@dataclass(frozen=True)
+class OracleSettings:
+    """Brute force in simulation: a grid of the task's free parameters executed on the first
+    ``episodes`` episodes with ``like``'s assertion and checks; the best successful execution
+    bounds what refinement could gain."""
+
+    episodes: int = bounded(NON_NEGATIVE, 0)
+    points_per_parameter: int = bounded(Interval(2), 5)
+    like: str = "refined"
+    bootstrap_samples: int = bounded(Interval(100), 2000)
+
+
+@dataclass(frozen=True)
+class FigureSettings:
+    trajectories: int = bounded(NON_NEGATIVE, 3)
+    """Episodes whose executions are drawn (top-down paths, letters in joint space, subgoals)."""
+    search_space_parameter: str | None = None
+    """A free parameter over which Fig. 9's predicted durations are drawn (first episode)."""
+
+
+@dataclass(frozen=True)
+class ExecutionScenario:
+    """Execute ``task`` in each of ``modes`` on the same episodes; compare every mode with
+    ``baseline`` (success rates, McNemar, paired and all-episodes improvements)."""
+
+    name: str
+    kind: Literal["execution"]
+    stages: tuple[str, ...]
+    task: TaskSettings
+    modes: Mapping[str, ModeSettings]
+    baseline: str
+    retry_penalty_s: float = bounded(POSITIVE)
+    """What a failed episode costs on top of its time until failure (a retry), so that in the
+    all-episodes figure no mode looks faster by failing."""
+    robots: tuple[str, ...] | None = None
+    episodes: int | None = bounded(Interval(1), None)
+    """Episodes of a pddl or action task (default 100); a letters task has one per letter."""
+    first_episode: int = bounded(NON_NEGATIVE, 0)
+    models: Mapping[str, ModelSettings] = field(default_factory=dict)
+    checks: Mapping[str, CheckSettings] = field(default_factory=dict)
+    """Skill -> the failure check of its steps."""
+    assertions: Mapping[str, AssertionSettings] = field(default_factory=dict)
+    optimizer_settings: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
+    """Optimizer name -> constructor arguments applied when the run uses that optimizer."""
+    oracle: OracleSettings = field(default_factory=OracleSettings)
+    figures: FigureSettings = field(default_factory=FigureSettings)
+    paper: Mapping[str, Any] = field(default_factory=dict)
+    """The paper's figures for this evaluation, printed beside ours."""
+
+    def __post_init__(self) -> None:
+        if len(self.modes) < 2:
+            raise ValueError(f"modes: at least two execution modes are compared, got {list(self.modes)}")
+        if self.baseline not in self.modes:
+            raise ValueError(f"baseline {self.baseline!r} is not one of the modes {list(self.modes)}")
+        for name, mode in self.modes.items():
+            if mode.assertion is not None and mode.assertion not in self.assertions:
+                raise ValueError(f"modes.{name}.assertion {mode.assertion!r} is not one of the assertions {list(self.assertions)}")
+        if self.oracle.episodes and self.oracle.like not in self.modes:
+            raise ValueError(f"oracle.like {self.oracle.like!r} is not one of the modes {list(self.modes)}")
+        if self.task.letters is not None and (self.task.apply_belief or self.episodes is not None or self.first_episode):
+            raise ValueError("a letters task has one episode per letter: episodes, first_episode and task.apply_belief do not apply")
+
+    @property
+    def n_episodes(self) -> int:
+        return self.episodes if self.episodes is not None else DEFAULT_EPISODES
+
+
+SCENARIO_KINDS: dict[str, type] = {"action_models": ActionModelsScenario, "execution": ExecutionScenario}
+
+Scenario = ActionModelsScenario | ExecutionScenario
+
+
+def load_scenario(data: Mapping[str, Any]) -> Scenario:
+    """The typed scenario of a composed ``scenario`` node."""
+    kind = data.get("kind") if isinstance(data, Mapping) else None
+    if kind not in SCENARIO_KINDS:
+        raise ConfigError(f"scenario.kind={kind!r} is unknown; known kinds: {sorted(SCENARIO_KINDS)}")
+    return load(SCENARIO_KINDS[kind], data, "scenario")

@@ -1,0 +1,199 @@
+"""Scenario kind ``execution``: execute a task in named execution modes on the same episodes
+and compare them (paper Table III: greedy vs refined; Sec. V: without vs with assertion).
+
+Every mode runs every episode. Each non-baseline mode is compared with the baseline on all
+episodes (success rates, McNemar), on the episodes where both succeeded (the paper's
+improvement and t-test) and on all episodes with a retry penalty per failure; see
+``comparison``. An oracle (brute force in simulation) bounds what refinement could gain.
+"""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+import numpy as np
+import pandas as pd
+
+from hri_pipeline.pipeline import execution_plots
+from hri_pipeline.pipeline.comparison import ModeComparison, compare_modes, oracle_share
+from hri_pipeline.pipeline.context import RunContext
+from hri_pipeline.pipeline.evaluation import EpisodeJob, ExecutionSetup, outcomes_table, run_episodes, run_parallel
+from hri_pipeline.pipeline.execution_setup import (
+    build_modes,
+    build_tasks,
+    failure_checks,
+    predictors_for,
+    scenario_optimizer,
+    scenario_skills,
+)
+from hri_pipeline.pipeline.failure_models import TrainedClassifier
+from hri_pipeline.pipeline.oracle import ORACLE_MODE, best_times, oracle_jobs, oracle_mode
+from hri_pipeline.pipeline.planning_stage import run_plan_stage
+from hri_pipeline.pipeline.scenario_settings import ExecutionScenario
+from hri_pipeline.pipeline.tasks import EpisodeTask, flatten_belief
+
+
+def run(ctx: RunContext, stages: Sequence[str]) -> None:
+    s: ExecutionScenario = ctx.scenario_settings  # type: ignore[assignment]
+    if "plan" in stages and s.task.pddl is not None:
+        run_plan_stage(ctx, s.task.pddl, flatten_belief(s.task.example_belief or {}))
+    if not ({"train", "evaluate"} & set(stages)):
+        return
+    tasks = build_tasks(ctx, s)
+    skills = scenario_skills(tasks, s)
+    predictors = predictors_for(ctx, s, skills)
+    models = failure_checks(ctx, s, lambda trained: _report_failure_model(ctx, trained))
+    if "evaluate" not in stages:
+        return
+    modes = build_modes(ctx, s, models)
+    if s.oracle.episodes:
+        modes[ORACLE_MODE] = oracle_mode(modes[s.oracle.like])
+    setup = ExecutionSetup(
+        world=ctx.world,
+        skills={name: ctx.action(name).collection.skill for name in skills},
+        optimizer=scenario_optimizer(ctx, s),
+        predictors=predictors,
+        modes=modes,
+        seed=ctx.seed,
+    )
+    jobs = [EpisodeJob(t.episode, t.plan, mode, setup=t.setup, belief=t.belief) for t in tasks for mode in s.modes]
+    results = run_parallel(setup, jobs, ctx.workers, f"evaluate {ctx.scenario}", ctx.show_progress)
+    table = outcomes_table(results)
+    ctx.tracker.log_table(table, "tables/episodes.csv")
+    per_mode = _mode_summary(table, list(s.modes))
+    comparisons = [compare_modes(table, s.baseline, m, s.retry_penalty_s) for m in s.modes if m != s.baseline]
+    _report(ctx, s, per_mode, comparisons, results)
+    if s.oracle.episodes:
+        _oracle(ctx, s, setup, tasks[: s.oracle.episodes], table)
+    _figures(ctx, s, setup, tasks, jobs, table, results)
+
+
+def _report_failure_model(ctx: RunContext, trained: TrainedClassifier) -> None:
+    """Log and print a failure model's held-out scores (Table II for approach_ball)."""
+    scores = {k: v for k, v in trained.metrics.items() if k.startswith("failure/")}
+    ctx.tracker.log_metrics({k.replace("failure/", f"failure/{trained.action}.", 1): v for k, v in scores.items()})
+    print(f"failure model of {trained.action}: {100 * scores['failure/accuracy']:.1f} % of "
+          f"{int(trained.metrics['collect/n_test'])} held-out episodes correct "
+          f"(observed fail rate {100 * scores['failure/observed_fail_rate']:.0f} %)")
+
+
+def _mode_summary(table: pd.DataFrame, modes: Sequence[str]) -> pd.DataFrame:
+    """Per mode: episodes, success rate, how often subgoals were asserted and checks relaxed,
+    and the causes of its failures."""
+    rows = []
+    for mode in modes:
+        mine = table[table["mode"] == mode]
+        causes = mine.loc[~mine["success"].astype(bool), "failure"].value_counts()
+        rows.append({
+            "mode": mode,
+            "n": len(mine),
+            "success_rate": float(mine["success"].mean()),
+            "asserted_rate": float((mine["subgoals"] > 0).mean()),
+            "two_subgoals_rate": float((mine["subgoals"] >= 2).mean()),
+            "relaxed_rate": float((mine["relaxations"] > 0).mean()),
+            "failures": ", ".join(f"{cause} {count}" for cause, count in causes.items()),
+        })
+    return pd.DataFrame(rows)
+
+
+def _report(ctx: RunContext, s: ExecutionScenario, per_mode: pd.DataFrame, comparisons: list[ModeComparison], results) -> None:
+    metrics: dict[str, float] = {"eval/n_episodes": float(per_mode["n"].max())}
+    for row in per_mode.itertuples():
+        for figure in ("success_rate", "asserted_rate", "two_subgoals_rate", "relaxed_rate"):
+            metrics[f"eval/{row.mode}.{figure}"] = getattr(row, figure)
+    for comparison in comparisons:
+        metrics.update(comparison.as_metrics())
+    walls = [r.refine_wall_s for _, _, o in results for r in o.steps if r.refine_wall_s > 0]
+    if walls:
+        metrics["eval/refine_wall_median_s"] = float(np.median(walls))
+        metrics["eval/refine_wall_p95_s"] = float(np.percentile(walls, 95))
+    ctx.tracker.log_metrics(metrics)
+    ctx.tracker.log_table(per_mode, "tables/modes.csv")
+    table_iii = pd.DataFrame([_table_iii_row(ctx.scenario, c, s.paper) for c in comparisons])
+    ctx.tracker.log_table(table_iii, "tables/table_III.csv")
+    with pd.option_context("display.width", 200, "display.max_columns", 30):
+        print(f"\nExecution modes ({ctx.scenario}, simulated, {int(per_mode['n'].max())} episodes):\n{per_mode.to_string(index=False)}")
+        print(f"\nTable III ({ctx.scenario}, simulated; paired: episodes both modes succeeded; all: a failure costs "
+              f"its time + {s.retry_penalty_s:g} s):\n{table_iii.to_string(index=False)}")
+    if walls:
+        print(f"refinement wall time per optimisation: median {1000 * metrics['eval/refine_wall_median_s']:.1f} ms, "
+              f"p95 {1000 * metrics['eval/refine_wall_p95_s']:.1f} ms")
+
+
+def _table_iii_row(scenario: str, c: ModeComparison, paper: dict) -> dict[str, object]:
+    return {
+        "scenario": scenario,
+        "modes": f"{c.baseline} -> {c.mode}",
+        "n": c.n,
+        "success_b_pct": round(100 * c.success_baseline, 1),
+        "success_m_pct": round(100 * c.success_mode, 1),
+        "mcnemar_p": round(c.mcnemar_p, 4),
+        "n_paired": c.n_paired,
+        "t_b_s": round(c.t_baseline_s, 2),
+        "t_m_s": round(c.t_mode_s, 2),
+        "improvement_pct": round(100 * c.improvement, 2),
+        "p": float(f"{c.p_value:.3g}"),
+        "all_t_b_s": round(c.all_t_baseline_s, 2),
+        "all_t_m_s": round(c.all_t_mode_s, 2),
+        "all_improvement_pct": round(100 * c.all_improvement, 2),
+        "all_p": float(f"{c.all_p_value:.3g}"),
+        "paper": ", ".join(f"{k} {v}" for k, v in paper.items()),
+    }
+
+
+def _oracle(ctx: RunContext, s: ExecutionScenario, setup: ExecutionSetup, tasks: Sequence[EpisodeTask], table: pd.DataFrame) -> None:
+    """The oracle's time per episode, and the share of its gain that ``oracle.like`` achieves."""
+    results = run_parallel(setup, oracle_jobs(tasks, s.oracle.points_per_parameter), ctx.workers,
+                           "oracle (grid in simulation)", ctx.show_progress)
+    best = best_times(results)
+    wide = table.pivot(index="episode", columns="mode", values=["duration_s", "success"])
+    rows = []
+    for task in tasks:
+        e = task.episode
+        done = bool(wide["success"][s.baseline][e]) and bool(wide["success"][s.oracle.like][e])
+        rows.append({"episode": e, "t_b_s": wide["duration_s"][s.baseline][e], "t_m_s": wide["duration_s"][s.oracle.like][e],
+                     "t_oracle_s": best.get(e, np.nan), "oracle_found": e in best, "both_succeeded": done})
+    oracle = pd.DataFrame(rows)
+    ctx.tracker.log_table(oracle, "tables/oracle.csv")
+    used = oracle[oracle["both_succeeded"] & oracle["oracle_found"]]
+    share = oracle_share(used["t_b_s"], used["t_m_s"], used["t_oracle_s"],
+                         np.random.default_rng([ctx.seed, 11]), s.oracle.bootstrap_samples)
+    ctx.tracker.log_metrics({"oracle/n_episodes": len(oracle), "oracle/n_used": share.n,
+                             "oracle/found_rate": float(oracle["oracle_found"].mean()),
+                             "oracle/mean_t_oracle_s": share.t_oracle_s, "oracle/share_of_gain": share.share,
+                             "oracle/share_low": share.low, "oracle/share_high": share.high})
+    print(f"oracle ({s.oracle.points_per_parameter} points per free parameter, {s.oracle.like}'s assertion and checks) "
+          f"over {share.n} of {len(oracle)} episodes (those where {s.baseline}, {s.oracle.like} and a grid point succeeded): "
+          f"t_b {share.t_baseline_s:.2f} s, t_m {share.t_mode_s:.2f} s, best grid execution {share.t_oracle_s:.2f} s; "
+          f"{s.oracle.like} achieves {100 * share.share:.0f} % of the oracle's gain "
+          f"(95 % bootstrap interval {100 * share.low:.0f}-{100 * share.high:.0f} %)")
+
+
+def _figures(ctx: RunContext, s: ExecutionScenario, setup: ExecutionSetup, tasks: Sequence[EpisodeTask],
+             jobs: Sequence[EpisodeJob], table: pd.DataFrame, results) -> None:
+    """Trajectories of a few episodes (their jobs run again, recording; seeded, so the same
+    executions), Fig. 11 for episodes with asserted subgoals, Fig. 9 for the first episode."""
+    modes = list(s.modes)
+    n = s.figures.trajectories
+    shown = [t.episode for t in tasks[:n]]
+    recorded = run_episodes(setup, [j for j in jobs if j.episode in shown], record_trajectory=True)
+    if s.task.letters is not None:
+        figure = execution_plots.letters_figure(recorded, [t.plan for t in tasks[:n]], modes)
+        _log_figure(ctx, figure, "figures/letters_joint_space.png")
+    else:
+        _log_figure(ctx, execution_plots.top_down_figure(recorded, modes), "figures/trajectories_top_down.png")
+        asserted = execution_plots.shown_asserted(table, n)
+        if asserted:
+            again = run_episodes(setup, [j for j in jobs if j.episode in asserted], record_trajectory=True)
+            figure = execution_plots.top_down_figure(again, modes, "asserted subgoals (arrows: the pose the leg drives to), ball (orange)")
+            _log_figure(ctx, figure, "figures/asserted_subgoals.png")
+    vary = s.figures.search_space_parameter
+    if vary and tasks:
+        chosen = {m: dict(o.free_values) for e, m, o in results if e == tasks[0].episode}
+        figure = execution_plots.search_space_figure(tasks[0].plan, setup.predictors, vary, chosen)
+        _log_figure(ctx, figure, f"figures/search_space_{vary}.png")
+
+
+def _log_figure(ctx: RunContext, figure, path: str) -> None:
+    ctx.tracker.log_figure(figure, path)
+    execution_plots.close(figure)

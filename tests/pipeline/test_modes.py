@@ -1,0 +1,109 @@
+"""Execution modes: assertion and refinement composed step by step (synthetic models)."""
+
+import numpy as np
+import pytest
+
+from hri_pipeline.optimization import GridOptimizer
+from hri_pipeline.pipeline.assertion import ExecutionPlan, SubgoalSpec
+from hri_pipeline.pipeline.modes import Assertion, Mode
+from hri_pipeline.planning import FreeParameter, InstantiatedPlan, InstantiatedStep, StepParameter
+
+POSE = ("x", "y", "phi", "v", "x_g", "y_g", "phi_g", "v_g")
+LEG = POSE + ("ball_x", "ball_y")
+RANGES = {"x": (-4.0, 4.0), "y": (-2.0, 2.0), "phi": (-np.pi, np.pi), "v": (0.0, 0.5)}
+SUBGOAL = SubgoalSpec("goto_pose_near_ball", POSE[4:], POSE[:4], RANGES, {"ball_x": "x_g", "ball_y": "y_g"})
+LEG_SUBGOAL = SubgoalSpec("goto_pose_near_ball", POSE[4:], POSE[:4], RANGES, {"ball_x": "ball_x", "ball_y": "ball_y"})
+
+
+def distance(c):
+    return np.hypot(np.asarray(c["x_g"]) - c["x"], np.asarray(c["y_g"]) - c["y"])
+
+
+PREDICTORS = {"approach_ball": distance, "goto_pose_near_ball": distance}
+
+
+def from_behind(c):
+    """Stand-in approach model: succeeds from behind the ball (x < x_g - 0.5) on its line."""
+    return (np.asarray(c["x"]) < np.asarray(c["x_g"]) - 0.5) & (np.abs(np.asarray(c["y"])) < 0.5)
+
+
+def clear_leg(c):
+    """Stand-in leg model: a leg starting at x > 1.5 touches the ball unless it goes sideways."""
+    return (np.asarray(c["x"]) <= 1.5) | (np.asarray(c["y_g"]) >= 1.0)
+
+
+def approach(x_start: float) -> InstantiatedPlan:
+    values = dict(zip(POSE, (x_start, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)))
+    step = InstantiatedStep(0, "approach_ball", "approachball", ("pos1", "pos2"), tuple(StepParameter(p, value=values[p]) for p in POSE))
+    return InstantiatedPlan((step,), ())
+
+
+def mode(assertion: bool, checks=None, leg: bool = True, **extra) -> Mode:
+    a = Assertion("approach_ball", SUBGOAL, LEG, LEG_SUBGOAL if leg else None, LEG, 1, extra.pop("from_subgoal", {}))
+    return Mode("m", "refined", checks or {"approach_ball": from_behind, "goto_pose_near_ball": clear_leg},
+                a if assertion else None, **extra)
+
+
+def choose(m: Mode, plan: InstantiatedPlan, step: int = 0):
+    def observe(skill):
+        return {p: plan.steps[0].bound[p] for p in POSE[:4]}  # the robot is where the plan starts
+
+    return m.choose(ExecutionPlan.of(plan), step, PREDICTORS, GridOptimizer(points_per_dim=5), np.random.default_rng(0), {}, observe)
+
+
+def test_assertion_off_runs_the_plain_plan_even_where_failure_is_predicted():
+    plan, choice = choose(mode(assertion=False), approach(2.0))
+    assert plan.plan.steps == approach(2.0).steps and plan.n_subgoals == 0
+    assert choice.valid and choice.result is None  # nothing to choose: the approach runs as it is
+
+
+def test_assertion_on_adds_no_subgoal_where_success_is_predicted():
+    plan, _ = choose(mode(assertion=True), approach(-2.0))
+    assert plan.n_subgoals == 0 and len(plan.plan.steps) == 1
+
+
+def test_assertion_on_inserts_the_subgoal_exactly_before_the_step_predicted_to_fail():
+    plan, choice = choose(mode(assertion=True), approach(1.0))  # x = 1: in front of the ball, legs are clear
+    assert [s.skill for s in plan.plan.steps] == ["goto_pose_near_ball", "approach_ball"]
+    assert plan.inserted == (True, False) and plan.from_subgoal == (False, True)
+    chosen = dict(zip(plan.plan.free_names, choice.values))
+    assert choice.valid and choice.relaxations == 0
+    assert chosen["subgoal0.x"] < -0.5 and abs(chosen["subgoal0.y"]) < 0.5  # in the approach's success region
+
+
+def test_a_leg_that_cannot_pass_gets_a_subgoal_before_it_and_one_that_can_gets_none():
+    nested, choice = choose(mode(assertion=True), approach(2.0))  # x = 2: every leg towards the region touches the ball
+    assert [s.skill for s in nested.plan.steps] == ["goto_pose_near_ball", "goto_pose_near_ball", "approach_ball"]
+    chosen = dict(zip(nested.plan.free_names, choice.values))
+    assert choice.valid and choice.relaxations == 0
+    assert chosen["subgoal0_1.y"] >= 1.0  # sideways first, then clear to go on
+    assert chosen["subgoal0.x"] < -0.5 and abs(chosen["subgoal0.y"]) < 0.5
+    without, _ = choose(mode(assertion=True, leg=False), approach(2.0))
+    assert without.n_subgoals == 1  # no leg subgoal spec: one subgoal, the checks relaxed instead
+
+
+def test_a_step_starting_at_a_subgoal_must_also_pass_the_checks_learned_there():
+    far_enough = {"approach_ball": lambda c: np.asarray(c["x"]) < -1.5}  # learned at subgoal-like starts
+    plan, choice = choose(mode(assertion=True, from_subgoal=far_enough), approach(1.0))
+    assert dict(zip(plan.plan.free_names, choice.values))["subgoal0.x"] < -1.5
+    checks = mode(assertion=True, from_subgoal=far_enough).step_checks(plan)
+    assert checks[0] is not None and checks[1] is not None
+    plain = mode(assertion=True, from_subgoal=far_enough).step_checks(ExecutionPlan.of(approach(1.0)))
+    assert plain[0] is from_behind  # the plain approach does not start at a subgoal
+
+
+def test_fixed_mode_fixes_the_tasks_free_parameters_clipped_into_their_ranges():
+    step = InstantiatedStep(0, "approach_ball", "approachball", ("a", "b"),
+                            tuple(StepParameter(p, free="b.v") if p == "v_g" else StepParameter(p, value=0.0) for p in POSE))
+    plan = InstantiatedPlan((step,), (FreeParameter("b.v", 0.1, 0.3),))
+    assert Mode("zero", "fixed", value=0.0).fixed_values(plan) == {"b.v": pytest.approx(0.1)}
+    assert Mode("r", "refined").fixed_values(plan) == {}
+
+
+def test_no_choice_passing_even_relaxed_is_not_valid():
+    step = InstantiatedStep(0, "approach_ball", "approachball", ("a", "b"),
+                            tuple(StepParameter(p, free="b.phi") if p == "phi_g" else StepParameter(p, value=0.0) for p in POSE))
+    plan = InstantiatedPlan((step,), (FreeParameter("b.phi", -1.0, 1.0),))
+    never = Mode("m", "greedy", {"approach_ball": lambda c: np.zeros(len(c["x"]), dtype=bool)})
+    _, choice = choose(never, plan)
+    assert not choice.valid
