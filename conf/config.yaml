@@ -8,10 +8,11 @@ defaults:
   - optimizer: genetic
   - planner: pyperplan
   - tracking: mlflow
+  - executor: local
   - _self_
 
 seed: 0                 # one seed for everything: same seed -> same datasets, models, results
-workers: 2              # parallel simulation processes (results do not depend on it)
+workers: 2              # parallel simulation processes of executor=local (results do not depend on it)
 stages: null            # null: the scenario's own stages; e.g. stages=[collect,train]
 show_progress: true     # progress bars (episodes done, rate, time left) on stderr
 data_dir: data          # local chunk cache for resumable collection
@@ -25,6 +26,9 @@ collection:
 hydra:
   job:
     chdir: false
+  callbacks:
+    sweep_summary:      # after a --multirun: one table of its jobs' headline metrics
+      _target_: hri_pipeline.pipeline.sweep_summary.SweepSummary
   job_logging:
     root:
       level: WARNING    # the planner logs every search step at INFO

@@ -23,6 +23,7 @@ from hri_pipeline.pipeline import plots
 from hri_pipeline.pipeline.collection import collect
 from hri_pipeline.pipeline.context import ActionSpec, RunContext
 from hri_pipeline.pipeline.errors import MissingModelError
+from hri_pipeline.pipeline.locks import model_lock
 from hri_pipeline.pipeline.training import (
     DurationScore,
     curve_sizes,
@@ -100,7 +101,7 @@ def obtain_dataset(ctx: RunContext, spec: ActionSpec, split: str, n_episodes: in
     if tracked is not None:
         ctx.tracker.log_dataset(tracked, name, key, context="training" if split == "train" else split, target="duration_s")
         return tracked, True
-    frame = collect(spec.collection, split, n_episodes, ctx.data_dir, ctx.workers, ctx.show_progress)
+    frame = collect(spec.collection, split, n_episodes, ctx.data_dir, ctx.executor, ctx.show_progress)
     ctx.tracker.log_dataset(frame, name, key, context="training" if split == "train" else split, target="duration_s")
     return frame, False
 
@@ -111,7 +112,7 @@ def _grow_until_stable(ctx: RunContext, spec: ActionSpec, learner: Any, features
     scores: list[DurationScore] = []
     n = min(settings.batch_episodes, spec.n_train)
     while True:
-        train = collect(spec.collection, "train", n, ctx.data_dir, ctx.workers, ctx.show_progress)
+        train = collect(spec.collection, "train", n, ctx.data_dir, ctx.executor, ctx.show_progress)
         scores.append(score_duration_model(fit_duration_model(learner, features, train), features, test, n))
         if n >= spec.n_train or has_stabilised([s.mae_s for s in scores], settings.tolerance, settings.patience):
             return train, scores
@@ -119,7 +120,13 @@ def _grow_until_stable(ctx: RunContext, spec: ActionSpec, learner: Any, features
 
 
 def ensure_duration_model(ctx: RunContext, spec: ActionSpec) -> TrainedModel:
-    """Load the tracked duration model for ``spec``, or collect, train, log and register it."""
+    """Load the tracked duration model for ``spec``, or collect, train, log and register it
+    (once: a concurrent run on the same ``data_dir`` waits for it, then reuses it)."""
+    with model_lock(ctx.data_dir, "duration", model_key(ctx, spec)):
+        return _ensure_duration_model(ctx, spec)
+
+
+def _ensure_duration_model(ctx: RunContext, spec: ActionSpec) -> TrainedModel:
     features = instantiate(dict(spec.features), _convert_="all")
     name = registered_name(ctx, spec.name)
     key = model_key(ctx, spec)

@@ -10,12 +10,12 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from hri_pipeline.pipeline.evaluation import EpisodeJob, ExecutionSetup, run_episodes  # noqa: E402
+from hri_pipeline.pipeline.evaluation import EpisodeJob  # noqa: E402
 
 
-def approaches_figure(setup: ExecutionSetup, jobs: Sequence[EpisodeJob], world: Any):
-    """Each asserted approach: start, ball, the refined subgoal and the executed path."""
-    recorded = run_episodes(setup, jobs, record_trajectory=True)
+def approaches_figure(recorded: Sequence[tuple[int, str, Any]], jobs: Sequence[EpisodeJob], world: Any):
+    """Each asserted approach: start, ball, the refined subgoal and the executed path
+    (``recorded``: the jobs' results with trajectories, in the jobs' order)."""
     figure, axis = plt.subplots(figsize=(8, 5))
     colours = plt.cm.tab10(np.linspace(0, 1, 10))
     for (episode, _, outcome), job, colour in zip(recorded, jobs, colours):

@@ -1,9 +1,10 @@
 """Experience collection: run random episodes of one action in simulation, in chunks.
 
-Episodes are grouped into fixed-size chunks; each chunk runs in a worker process with its own
-world and is written to disk as soon as it is done (atomically), so an interrupted collection
-resumes at the first missing chunk and loses at most the chunks in flight. Episode ``i`` is
-seeded by ``(seed, split, i)`` only, so the dataset is the same for any number of workers.
+Episodes are grouped into fixed-size chunks; each chunk runs on the run's executor (a local
+worker process or a Ray task) with its own world and is written to disk as soon as it is done
+(atomically), so an interrupted collection resumes at the first missing chunk and loses at
+most the chunks in flight. Episode ``i`` is seeded by ``(seed, split, i)`` only, so the dataset
+is the same for any executor and number of workers.
 """
 
 from __future__ import annotations
@@ -20,8 +21,8 @@ from typing import Any, Callable, Mapping, Sequence
 import numpy as np
 import pandas as pd
 from hydra.utils import get_class, instantiate
-from joblib import Parallel, delayed
 
+from hri_pipeline.executors import Executor
 from hri_pipeline.pipeline.progress import Progress
 from hri_pipeline.pipeline.sampling import Distribution, episode_rng, parse_sampler, sample_parameters
 
@@ -149,15 +150,13 @@ def collect(
     split: str,
     n_episodes: int,
     data_dir: str | Path,
-    workers: int = 1,
+    executor: Executor,
     show_progress: bool = True,
     on_chunk: Callable[[int], None] | None = None,
 ) -> pd.DataFrame:
-    """Collect ``n_episodes`` episodes of ``split`` (resuming from stored chunks)."""
+    """Collect ``n_episodes`` episodes of ``split`` on ``executor`` (resuming from stored chunks)."""
     if n_episodes < 1:
         raise ValueError(f"n_episodes must be >= 1, got {n_episodes}")
-    if workers < 1:
-        raise ValueError(f"workers must be >= 1, got {workers}")
     store = ChunkStore(data_dir, spec, split)
     chunks = range(math.ceil(n_episodes / spec.chunk_size))
 
@@ -175,10 +174,7 @@ def collect(
     started = time.perf_counter()
     simulated_s = 0.0
     if todo:
-        results = Parallel(n_jobs=min(workers, len(todo)), return_as="generator_unordered")(
-            delayed(_indexed_chunk)(spec, split, c, n_episodes) for c in todo
-        )
-        for chunk, frame in results:
+        for chunk, frame in executor.map_unordered(_indexed_chunk, [(spec, split, c, n_episodes) for c in todo]):
             store.write(chunk, frame)
             simulated_s += float(frame["duration_s"].sum())
             progress.advance(len(frame), f"{simulated_s / max(time.perf_counter() - started, 1e-9):.0f} sim-s/s")

@@ -45,6 +45,9 @@ class Rule:
 RULES = (
     Rule("seed", int, 0),
     Rule("workers", int, 1),
+    Rule("executor.workers", int, 1),
+    Rule("executor.num_cpus", int, 1),
+    Rule("executor.max_retries", int, 0),
     Rule("collection.chunk_size", int, 1),
     Rule("collection.batch_episodes", int, 1),
     Rule("collection.patience", int, 1),

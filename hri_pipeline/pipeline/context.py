@@ -6,6 +6,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
+from hri_pipeline.executors import Executor
 from hri_pipeline.pipeline.collection import CollectionSpec
 from hri_pipeline.pipeline.errors import ConfigError
 from hri_pipeline.tracking import Tracker
@@ -49,7 +50,7 @@ class RunContext:
     robot: str
     scenario: str
     seed: int
-    workers: int
+    executor: Executor
     data_dir: str
     show_progress: bool
     actions: Mapping[str, ActionSpec]

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from hydra.utils import get_class
+from hydra.utils import get_class, instantiate
 from omegaconf import DictConfig, OmegaConf
 
 from hri_pipeline.pipeline.collection import CollectionSpec
@@ -57,7 +57,7 @@ def build_context(cfg: DictConfig) -> RunContext:
         robot=str(cfg.robot.name),
         scenario=str(cfg.scenario.name),
         seed=int(cfg.seed),
-        workers=int(cfg.workers),
+        executor=instantiate(_plain(cfg.executor), _convert_="all"),
         data_dir=str(cfg.data_dir),
         show_progress=bool(cfg.show_progress),
         actions=action_specs(cfg),

@@ -19,3 +19,9 @@ class MissingModelError(PipelineError):
     """A stage needs an action model that is neither tracked nor allowed to be trained."""
 
     exit_code = 4
+
+
+class TrackingStoreError(PipelineError):
+    """The tracking server does not answer (the message names its URI)."""
+
+    exit_code = 6

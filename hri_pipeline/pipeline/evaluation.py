@@ -1,8 +1,9 @@
 """Paired evaluation of execution modes on the same episodes (the paper's Table III protocol).
 
-Episodes run in parallel worker processes, each with its own world; episode ``i`` uses noise
-and optimiser generators seeded by ``(seed, i)`` only, so results do not depend on the number
-of workers, and every mode of one episode sees the same start.
+Episodes run in batches on the run's executor (local worker processes or Ray tasks), each
+batch with its own world; episode ``i`` uses noise and optimiser generators seeded by
+``(seed, i)`` only, so results do not depend on the executor or the number of workers, and
+every mode of one episode sees the same start.
 """
 
 from __future__ import annotations
@@ -13,9 +14,9 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 import pandas as pd
 from hydra.utils import instantiate
-from joblib import Parallel, delayed
 from scipy import stats
 
+from hri_pipeline.executors import Executor
 from hri_pipeline.pipeline.execution import ChainOutcome, execute_plan
 from hri_pipeline.pipeline.progress import Progress
 from hri_pipeline.pipeline.refinement import Predictor, Validity
@@ -78,19 +79,17 @@ def run_episodes(
 def run_parallel(
     setup: ExecutionSetup,
     jobs: Sequence[EpisodeJob],
-    workers: int,
+    executor: Executor,
     label: str,
     show_progress: bool,
     batch: int = 4,
     record_trajectory: bool = False,
 ) -> list[tuple[int, str, ChainOutcome]]:
-    """``run_episodes`` over batches of jobs in ``workers`` processes, with progress."""
+    """``run_episodes`` over batches of jobs on ``executor``, with progress."""
     batches = [jobs[i : i + batch] for i in range(0, len(jobs), batch)]
     progress = Progress(label, total=len(jobs), enabled=show_progress, unit="run")
     results: list[tuple[int, str, ChainOutcome]] = []
-    for part in Parallel(n_jobs=min(workers, max(1, len(batches))), return_as="generator_unordered")(
-        delayed(run_episodes)(setup, b, record_trajectory) for b in batches
-    ):
+    for part in executor.map_unordered(run_episodes, [(setup, b, record_trajectory) for b in batches]):
         results.extend(part)
         progress.advance(len(part))
     progress.close()

@@ -18,6 +18,7 @@ from hri_pipeline.models import rules_text
 from hri_pipeline.pipeline import failure_plots
 from hri_pipeline.pipeline.action_models import content_key, obtain_dataset, registered_name, require_training_allowed
 from hri_pipeline.pipeline.context import ActionSpec, RunContext
+from hri_pipeline.pipeline.locks import model_lock
 
 
 @dataclass(frozen=True)
@@ -171,13 +172,23 @@ def classification_metrics(observed_success: np.ndarray, predicted_success: np.n
     }
 
 
+def failure_model_key(ctx: RunContext, spec: ActionSpec) -> str:
+    return content_key({"dataset": spec.collection.key(), "n_train": spec.n_train, "n_test": spec.n_test,
+                        "features": spec.features, "classifier": spec.classifier or ctx.classifier})
+
+
 def ensure_failure_model(ctx: RunContext, spec: ActionSpec) -> TrainedClassifier:
-    """Load the tracked failure model of ``spec`` or collect, train, log and register it."""
+    """Load the tracked failure model of ``spec`` or collect, train, log and register it
+    (once: a concurrent run on the same ``data_dir`` waits for it, then reuses it)."""
+    with model_lock(ctx.data_dir, "failure", failure_model_key(ctx, spec)):
+        return _ensure_failure_model(ctx, spec)
+
+
+def _ensure_failure_model(ctx: RunContext, spec: ActionSpec) -> TrainedClassifier:
     features = instantiate(dict(spec.features), _convert_="all")
     name = registered_name(ctx, spec.name, "failure")
     classifier = spec.classifier or ctx.classifier
-    key = content_key({"dataset": spec.collection.key(), "n_train": spec.n_train, "n_test": spec.n_test,
-                 "features": spec.features, "classifier": classifier})
+    key = failure_model_key(ctx, spec)
     found = ctx.tracker.find_model(name, key)
     if found is not None:
         model, version, metrics = found

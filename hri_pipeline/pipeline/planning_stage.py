@@ -24,7 +24,9 @@ from hri_pipeline.planning import (
     plan_problem,
 )
 
-PROJECT_ROOT = Path(__file__).resolve().parents[2]
+PROJECT_ROOT = Path(__file__).resolve().parents[1]
+"""Where the shipped ``pddl/`` (and ``conf/``) are found: the package (links to the top-level
+directories in a clone; copies in an installed wheel)."""
 
 
 class PlanStageError(PipelineError):
@@ -38,7 +40,7 @@ class UnsolvableError(PlanStageError):
 
 
 def project_path(path: str) -> Path:
-    """A path from a scenario file: as given if it exists, else relative to the project root."""
+    """A path from a scenario file: as given if it exists, else relative to the shipped files."""
     candidate = Path(path)
     if candidate.is_absolute() or candidate.exists():
         return candidate

@@ -11,7 +11,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from hri_pipeline.pipeline.evaluation import EpisodeJob, ExecutionSetup, run_episodes  # noqa: E402
+from hri_pipeline.pipeline.evaluation import EpisodeJob, ExecutionSetup, run_parallel  # noqa: E402
 from hri_pipeline.pipeline.refinement import ChainObjective  # noqa: E402
 from hri_pipeline.planning import InstantiatedPlan  # noqa: E402
 
@@ -108,7 +108,8 @@ def log_scenario_figures(ctx, setup: ExecutionSetup, tasks, jobs: Sequence[Episo
     figure_spec = s.get("figures") or {}
     n_show = int(figure_spec.get("n_trajectories", 3))
     shown = list(range(min(n_show, len(tasks))))
-    recorded = run_episodes(setup, [j for j in jobs if j.episode in shown], record_trajectory=True)
+    recorded = run_parallel(setup, [j for j in jobs if j.episode in shown], ctx.executor, "figure rollouts",
+                            ctx.show_progress, record_trajectory=True)
     if s.get("tasks") == "letters":
         figure = letters_figure(recorded, [tasks[e] for e in shown], (base_mode, refined_mode))
         ctx.tracker.log_figure(figure, "figures/letters_joint_space.png")

@@ -19,11 +19,19 @@ import warnings
 
 import mlflow
 import pandas as pd
+from mlflow.entities import RunStatus
+from mlflow.exceptions import MlflowException
 from mlflow.tracking import MlflowClient
+
+from hri_pipeline.tracking.liveness import is_dead_here, process_tags
+from hri_pipeline.tracking.store import check_store, store_lock
 
 DATASET_KEY_TAG = "hri.dataset_key"
 MODEL_KEY_TAG = "hri.model_key"
 ENV_TRACKING_URI = "MLFLOW_TRACKING_URI"
+EXPERIMENT_KIND_TAG = "mlflow.experimentKind"
+EXPERIMENT_KIND = "custom_model_development"
+"""MLflow 3's UI opens an experiment of this kind on its (training) runs, not the GenAI overview."""
 
 logging.getLogger("mlflow").setLevel(logging.ERROR)
 warnings.filterwarnings("ignore", module="mlflow")
@@ -47,24 +55,69 @@ class Tracker:
     """A thin, explicit wrapper around one MLflow tracking URI and experiment."""
 
     def __init__(self, tracking_uri: str, experiment: str, artifact_root: str = "mlartifacts") -> None:
+        """Connect to the store; raises ``TrackingError`` (naming the URI) if it cannot be used."""
         self.tracking_uri = resolve_tracking_uri(tracking_uri)
+        check_store(self.tracking_uri)
         _URIS_SET_HERE.add(self.tracking_uri)
         mlflow.set_tracking_uri(self.tracking_uri)
-        self.client = MlflowClient(self.tracking_uri)
-        if self.client.get_experiment_by_name(experiment) is None:
-            # An explicit artifact root keeps artifacts out of ./mlruns, which MLflow would
-            # otherwise mistake for a legacy file store.
-            location = Path(artifact_root).resolve().as_uri()
-            self.client.create_experiment(experiment, artifact_location=location)
-        mlflow.set_experiment(experiment)
+        with store_lock(self.tracking_uri):  # a fresh sqlite store migrates its schema on first use
+            self.client = MlflowClient(self.tracking_uri)
+            self._experiment_id = self._ensure_experiment(experiment, artifact_root)
+            self.client.search_registered_models(max_results=1)  # the registry's first use, too
+        mlflow.set_experiment(experiment_id=self._experiment_id)
         self.experiment = experiment
+
+    def _ensure_experiment(self, name: str, artifact_root: str) -> str:
+        """The experiment's id, created (typed for training runs) unless it exists; another
+        process creating it at the same moment is fine."""
+        found = self.client.get_experiment_by_name(name)
+        if found is None:
+            # An explicit artifact root keeps artifacts out of ./mlruns, which MLflow would
+            # otherwise mistake for a legacy file store. With a server, its own (proxied)
+            # artifact destination is used.
+            location = None if self._is_server() else Path(artifact_root).resolve().as_uri()
+            try:
+                experiment_id = self.client.create_experiment(name, artifact_location=location)
+            except MlflowException:  # created meanwhile by a concurrent run
+                found = self.client.get_experiment_by_name(name)
+                if found is None:
+                    raise
+                experiment_id = found.experiment_id
+        else:
+            experiment_id = found.experiment_id
+        if (found.tags if found else {}).get(EXPERIMENT_KIND_TAG) != EXPERIMENT_KIND:
+            self.client.set_experiment_tag(experiment_id, EXPERIMENT_KIND_TAG, EXPERIMENT_KIND)
+        return experiment_id
+
+    def _is_server(self) -> bool:
+        return self.tracking_uri.startswith(("http://", "https://"))
 
     # ---------------------------------------------------------------- runs
     @contextmanager
     def run(self, name: str, tags: Mapping[str, str] | None = None, nested: bool = False) -> Iterator[str]:
-        """Start a (possibly nested) run; yields its id. A failure marks the run FAILED."""
-        with mlflow.start_run(run_name=name, nested=nested, tags=dict(tags or {})) as active:
+        """Start a (possibly nested) run; yields its id. A failure marks the run FAILED. The
+        run is tagged with this process, so a later run can tell if it was killed."""
+        with mlflow.start_run(run_name=name, nested=nested, tags={**process_tags(), **dict(tags or {})}) as active:
             yield active.info.run_id
+
+    def close_stale_runs(self) -> list[str]:
+        """Mark RUNNING runs of this host whose process has died (killed, e.g. by SIGKILL) as
+        KILLED; returns their ids. Runs of other hosts are left alone: their liveness cannot
+        be seen from here."""
+        stale = [
+            run.info.run_id
+            for run in self.client.search_runs([self._experiment_id], filter_string="attributes.status = 'RUNNING'")
+            if is_dead_here(run.data.tags)
+        ]
+        for run_id in stale:
+            self.client.set_terminated(run_id, status=RunStatus.to_string(RunStatus.KILLED))
+        return stale
+
+    def parent_runs(self, tags: Mapping[str, str]) -> list[Any]:
+        """Top-level runs of the experiment carrying all ``tags`` (oldest first)."""
+        condition = " and ".join(f"tags.`{k}` = '{v}'" for k, v in tags.items())
+        runs = self.client.search_runs([self._experiment_id], filter_string=condition, order_by=["attributes.start_time ASC"])
+        return [r for r in runs if "mlflow.parentRunId" not in r.data.tags]
 
     def log_params(self, params: Mapping[str, Any]) -> None:
         """Log flattened parameters (values longer than MLflow's limit are truncated)."""
@@ -108,7 +161,7 @@ class Tracker:
     def find_dataset(self, name: str, key: str) -> pd.DataFrame | None:
         """The newest tracked dataset ``name`` logged with ``key``, or ``None``."""
         runs = self.client.search_runs(
-            [self._experiment_id()],
+            [self._experiment_id],
             filter_string=f"tags.`{DATASET_KEY_TAG}.{name}` = '{key}' and attributes.status = 'FINISHED'",
             order_by=["attributes.start_time DESC"],
             max_results=1,
@@ -165,8 +218,3 @@ class Tracker:
         model = mlflow.sklearn.load_model(f"models:/{registered_name}/{newest.version}")
         metrics = dict(self.client.get_run(newest.run_id).data.metrics) if newest.run_id else {}
         return model, str(newest.version), metrics
-
-    def _experiment_id(self) -> str:
-        experiment = self.client.get_experiment_by_name(self.experiment)
-        assert experiment is not None, f"experiment {self.experiment!r} vanished"
-        return experiment.experiment_id

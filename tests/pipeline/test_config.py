@@ -10,7 +10,7 @@ from hri_pipeline.pipeline.config_checks import check_config
 from hri_pipeline.pipeline.errors import ConfigError
 from tests.conftest import CONF, compose_config
 
-GROUPS = ["robot", "scenario", "learner", "classifier", "optimizer", "planner", "tracking"]
+GROUPS = ["robot", "scenario", "learner", "classifier", "optimizer", "planner", "tracking", "executor"]
 
 
 def options(group):
@@ -71,7 +71,7 @@ def test_cli_rejects_out_of_range_value_before_work(tmp_path):
 
 def test_cli_unknown_option_lists_choices(tmp_path):
     result = run_cli("robot=hovercraft", cwd=tmp_path)
-    assert result.returncode != 0
+    assert result.returncode == 2  # a configuration error, as the README promises
     assert "Available options" in result.stderr and "pioneer" in result.stderr
 
 

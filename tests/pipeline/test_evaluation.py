@@ -3,6 +3,7 @@
 import numpy as np
 import pandas as pd
 
+from hri_pipeline.executors import LocalExecutor
 from hri_pipeline.pipeline.evaluation import EpisodeJob, ExecutionSetup, outcomes_table, paired_comparison, run_parallel
 from hri_pipeline.pipeline.tasks import letter_plan
 
@@ -41,14 +42,14 @@ def jobs():
 
 
 def test_same_results_for_one_and_two_workers():
-    one = outcomes_table(run_parallel(SETUP, jobs(), workers=1, label="t", show_progress=False, batch=1))
-    two = outcomes_table(run_parallel(SETUP, jobs(), workers=2, label="t", show_progress=False, batch=1))
+    one = outcomes_table(run_parallel(SETUP, jobs(), executor=LocalExecutor(1), label="t", show_progress=False, batch=1))
+    two = outcomes_table(run_parallel(SETUP, jobs(), executor=LocalExecutor(2), label="t", show_progress=False, batch=1))
     pd.testing.assert_frame_equal(one.drop(columns="refine_wall_s"), two.drop(columns="refine_wall_s"))
     assert one["success"].all()
 
 
 def test_refined_waypoint_velocities_draw_faster_than_stopping():
-    table = outcomes_table(run_parallel(SETUP, jobs(), workers=1, label="t", show_progress=False))
+    table = outcomes_table(run_parallel(SETUP, jobs(), executor=LocalExecutor(1), label="t", show_progress=False))
     comparison = paired_comparison(table, "baseline", "refined")
     assert comparison.n == 2
     assert comparison.mean_refined_s < comparison.mean_baseline_s

@@ -77,7 +77,7 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
         validity=validity,
         seed=ctx.seed,
     )
-    results = run_parallel(execution, jobs, ctx.workers, f"evaluate {ctx.scenario}", ctx.show_progress)
+    results = run_parallel(execution, jobs, ctx.executor, f"evaluate {ctx.scenario}", ctx.show_progress)
     names = {"baseline": "without_assertion", "refined": "with_assertion"}
     results = [(e, names[m], o) for e, m, o in results]
     table = outcomes_table(results)
@@ -110,7 +110,9 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
     ctx.tracker.log_table(report, "tables/assertion.csv")
     print(f"\nSubgoal assertion ({ctx.scenario}, simulated):\n{report.to_string(index=False)}")
     shown = _shown_episodes(asserted, n_subgoals, int(s.get("figures", {}).get("n_approaches", 3)))
-    figure = assertion_plots.approaches_figure(execution, [j for j in jobs if j.mode == "refined" and j.episode in shown], ctx.world)
+    shown_jobs = [j for j in jobs if j.mode == "refined" and j.episode in shown]
+    recorded = run_parallel(execution, shown_jobs, ctx.executor, "figure rollouts", ctx.show_progress, record_trajectory=True)
+    figure = assertion_plots.approaches_figure(recorded, shown_jobs, ctx.world)
     ctx.tracker.log_figure(figure, "figures/asserted_approaches.png")
     assertion_plots.close(figure)
 

@@ -122,7 +122,7 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
         fixed = baseline_values(plan, value) if base_mode == "baseline" else None
         jobs.append(EpisodeJob(episode, plan, base_mode, fixed, belief=beliefs[episode]))
         jobs.append(EpisodeJob(episode, plan, refined_mode, belief=beliefs[episode]))
-    results = run_parallel(setup, jobs, ctx.workers, f"evaluate {ctx.scenario}", ctx.show_progress)
+    results = run_parallel(setup, jobs, ctx.executor, f"evaluate {ctx.scenario}", ctx.show_progress)
     table = outcomes_table(results)
     comparison = paired_comparison(table, base_mode, refined_mode)
     refine_times = table.loc[table["mode"] == refined_mode, "refine_wall_s"].to_numpy(float)
@@ -158,7 +158,7 @@ def _oracle(ctx: RunContext, setup: ExecutionSetup, tasks, beliefs, table: pd.Da
     n, points = int(spec.get("n_episodes", 0)), int(spec.get("points_per_parameter", 0))
     if n <= 0 or points <= 0:
         return
-    results = run_parallel(setup, oracle_jobs(tasks, beliefs, n, points), ctx.workers, "oracle (grid in simulation)", ctx.show_progress)
+    results = run_parallel(setup, oracle_jobs(tasks, beliefs, n, points), ctx.executor, "oracle (grid in simulation)", ctx.show_progress)
     best: dict[int, float] = {}
     for episode, _, outcome in results:
         if outcome.success:
