@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
@@ -25,3 +26,10 @@ def tracking_overrides(tmp_path):
         f"data_dir={tmp_path / 'data'}",
         "show_progress=false",
     ]
+
+
+def subprocess_env(**extra: str) -> dict[str, str]:
+    """This environment without the MLFLOW_TRACKING_URI that MLflow exports once a test in this
+    process has set a URI (a child would otherwise log to that test's store)."""
+    env = {k: v for k, v in os.environ.items() if k != "MLFLOW_TRACKING_URI"}
+    return {**env, **extra}

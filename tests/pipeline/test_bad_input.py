@@ -61,3 +61,26 @@ def test_inverted_sampler_bounds_are_named(tracking_overrides, capsys):
 def test_stage_that_the_scenario_does_not_have(tracking_overrides, capsys):
     assert run(["scenario=letters", "robot=powercube", "stages=[plan]"], tracking_overrides) == 2
     assert "not stages of scenario 'letters'" in capsys.readouterr().err
+
+
+def test_unreachable_tracking_server_stops_before_collection(tmp_path, tracking_overrides, capsys):
+    overrides = [o for o in tracking_overrides if not o.startswith("tracking.tracking_uri")]
+    code = main(compose_config(overrides + ["tracking.tracking_uri=http://127.0.0.1:9", "robot=powercube"]))
+    assert code == 6
+    assert "tracking server http://127.0.0.1:9 is not reachable" in capsys.readouterr().err
+    assert not any((tmp_path / "data").rglob("*.parquet"))
+
+
+def test_sqlite_store_in_a_missing_directory_is_a_config_error(tmp_path, tracking_overrides, capsys):
+    overrides = [o for o in tracking_overrides if not o.startswith("tracking.tracking_uri")]
+    code = main(compose_config(overrides + [f"tracking.tracking_uri=sqlite:///{tmp_path}/nonexistent/dir/x.db"]))
+    assert code == 2
+    assert f"directory {tmp_path}/nonexistent/dir does not exist" in capsys.readouterr().err
+    assert not (tmp_path / "nonexistent").exists()
+
+
+def test_unwritable_data_dir_is_named_before_the_run_starts(tmp_path, tracking_overrides, capsys):
+    overrides = [o for o in tracking_overrides if not o.startswith("data_dir")]
+    assert main(compose_config(overrides + ["data_dir=/proc/forbidden"])) == 2
+    assert "data_dir=/proc/forbidden is not a writable directory" in capsys.readouterr().err
+    assert not (tmp_path / "mlflow.db").exists()  # no MLflow run was started

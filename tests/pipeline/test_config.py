@@ -8,7 +8,7 @@ from hydra.utils import instantiate
 
 from hri_pipeline.pipeline.config_checks import check_config
 from hri_pipeline.pipeline.errors import ConfigError
-from tests.conftest import CONF, compose_config
+from tests.conftest import CONF, compose_config, subprocess_env
 
 GROUPS = ["robot", "scenario", "learner", "classifier", "optimizer", "planner", "tracking", "executor"]
 
@@ -59,7 +59,8 @@ def test_bad_values_are_named(override, message):
 
 
 def run_cli(*args, cwd):
-    return subprocess.run([sys.executable, "-m", "hri_pipeline", *args], cwd=cwd, capture_output=True, text=True, timeout=120)
+    return subprocess.run([sys.executable, "-m", "hri_pipeline", *args], cwd=cwd, capture_output=True, text=True, timeout=120,
+                          env=subprocess_env())
 
 
 def test_cli_rejects_out_of_range_value_before_work(tmp_path):
