@@ -13,6 +13,7 @@ import tempfile
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, Iterator, Mapping
+from urllib.parse import urlparse
 
 import logging
 import warnings
@@ -153,10 +154,22 @@ class Tracker:
             path = Path(tmp) / f"{name}.parquet"
             frame.to_parquet(path, index=False)
             mlflow.log_artifact(str(path), artifact_path="datasets")
-        source = f"{mlflow.get_artifact_uri('datasets')}/{name}.parquet"
+        source = self._dataset_source(f"{mlflow.get_artifact_uri('datasets')}/{name}.parquet")
         dataset = mlflow.data.from_pandas(frame, source=source, name=name, targets=target)
         mlflow.log_input(dataset, context=context, tags={DATASET_KEY_TAG: key})
         mlflow.set_tag(f"{DATASET_KEY_TAG}.{name}", key)
+
+    def _dataset_source(self, artifact_uri: str) -> Any:
+        """Where a logged dataset can be read: the artifact's file URI, or, for artifacts proxied
+        by a tracking server (``mlflow-artifacts:``, which MLflow's dataset sources do not
+        resolve), the server's HTTP address of that artifact."""
+        if not artifact_uri.startswith("mlflow-artifacts:"):
+            return artifact_uri
+        from mlflow.data.http_dataset_source import HTTPDatasetSource
+
+        parsed = urlparse(artifact_uri)
+        server = f"http://{parsed.netloc}" if parsed.netloc else self.tracking_uri.rstrip("/")
+        return HTTPDatasetSource(f"{server}/api/2.0/mlflow-artifacts/artifacts/{parsed.path.lstrip('/')}")
 
     def find_dataset(self, name: str, key: str) -> pd.DataFrame | None:
         """The newest tracked dataset ``name`` logged with ``key``, or ``None``."""
