@@ -16,6 +16,7 @@ from pathlib import Path
 
 from hydra import compose, initialize_config_dir
 
+from hri_pipeline.executors import LocalExecutor
 from hri_pipeline.pipeline.collection import collect
 from hri_pipeline.pipeline.context_builder import action_specs
 
@@ -34,7 +35,7 @@ def measure(skill: str, episodes: int, workers: int) -> tuple[float, float, floa
     spec = spec_for(skill, chunk_size=max(1, episodes // (2 * workers)))
     with tempfile.TemporaryDirectory() as data_dir:
         started = time.perf_counter()
-        frame = collect(spec.collection, "train", episodes, data_dir, workers=workers, show_progress=False)
+        frame = collect(spec.collection, "train", episodes, data_dir, LocalExecutor(workers), show_progress=False)
         wall = time.perf_counter() - started
     simulated = float(frame["duration_s"].sum())
     return simulated, wall, simulated / wall
