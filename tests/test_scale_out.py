@@ -47,7 +47,7 @@ def test_two_concurrent_runs_share_one_store_and_data_dir(tmp_path):
     pd.testing.assert_frame_equal(datasets[0], datasets[1])
     chunks = sorted((tmp_path / "data" / "reach").rglob("train/chunk_*.parquet"))
     assert len(chunks) == 4 and all(len(pd.read_parquet(c)) == 3 for c in chunks)
-    assert not list((tmp_path / "data").rglob("*.tmp"))  # no half-written chunk left behind
+    assert not list((tmp_path / "data").rglob("*.tmp*"))  # no half-written chunk left behind
 
     first, second = finish(cli(*SMALL_REACH, cwd=tmp_path), cli(*SMALL_REACH, cwd=tmp_path))
     assert len(client.search_model_versions("name = 'powercube-reach-duration'")) == 1
