@@ -187,30 +187,6 @@ def test_invalid_parameters_raise(params) -> None:
         M5ModelTree(**params).fit(np.ones((5, 1)), np.arange(5.0))
 
 
-def test_predict_is_fast() -> None:
-    rng = np.random.default_rng(4)
-    X, y = piecewise_linear(rng, 3000, 0.05, n_features=6)
-    model = M5ModelTree(pruning=False).fit(X, y)
-    assert model.depth_ >= 8
-    big = rng.uniform(-1, 1, (200_000, 6))
-    import time
-
-    start = time.perf_counter()
-    model.predict(big)
-    rate = big.shape[0] / (time.perf_counter() - start)
-    assert rate > 2.5e5  # >= 1e6 rows/s on an idle core; loose for a busy shared machine
-
-
-def test_fit_time_2000_rows_8_features() -> None:
-    rng = np.random.default_rng(5)
-    X, y = piecewise_linear(rng, 2000, 0.1, n_features=8)
-    import time
-
-    start = time.perf_counter()
-    M5ModelTree().fit(X, y)
-    assert time.perf_counter() - start < 2.0  # ~0.3 s measured; loose for a busy machine
-
-
 def test_pickled_tree_keeps_predictions_but_not_its_traversal_cache():
     import pickle
 

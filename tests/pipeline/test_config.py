@@ -12,9 +12,9 @@ from hri_pipeline.pipeline.config_checks import check_config
 from hri_pipeline.pipeline.errors import ConfigError
 from hri_pipeline.pipeline.scenario_settings import load_scenario
 from hri_pipeline.pipeline.tasks import flatten_belief
-from tests.conftest import CONF, compose_config
+from tests.conftest import CONF, compose_config, subprocess_env
 
-GROUPS = ["robot", "scenario", "learner", "classifier", "optimizer", "planner", "tracking"]
+GROUPS = ["robot", "scenario", "learner", "classifier", "optimizer", "planner", "tracking", "executor"]
 
 
 def options(group):
@@ -65,7 +65,8 @@ def test_bad_values_are_named(override, message):
 
 
 def run_cli(*args, cwd):
-    return subprocess.run([sys.executable, "-m", "hri_pipeline", *args], cwd=cwd, capture_output=True, text=True, timeout=120)
+    return subprocess.run([sys.executable, "-m", "hri_pipeline", *args], cwd=cwd, capture_output=True, text=True, timeout=120,
+                          env=subprocess_env())
 
 
 def test_cli_rejects_out_of_range_value_before_work(tmp_path):
@@ -77,7 +78,7 @@ def test_cli_rejects_out_of_range_value_before_work(tmp_path):
 
 def test_cli_unknown_option_lists_choices(tmp_path):
     result = run_cli("robot=hovercraft", cwd=tmp_path)
-    assert result.returncode != 0
+    assert result.returncode == 2  # a configuration error, as the README promises
     assert "Available options" in result.stderr and "pioneer" in result.stderr
 
 

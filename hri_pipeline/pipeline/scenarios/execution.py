@@ -17,7 +17,7 @@ import pandas as pd
 from hri_pipeline.pipeline import execution_plots
 from hri_pipeline.pipeline.comparison import ModeComparison, compare_modes, oracle_share
 from hri_pipeline.pipeline.context import RunContext
-from hri_pipeline.pipeline.evaluation import EpisodeJob, ExecutionSetup, outcomes_table, run_episodes, run_parallel
+from hri_pipeline.pipeline.evaluation import EpisodeJob, ExecutionSetup, outcomes_table, run_parallel
 from hri_pipeline.pipeline.execution_setup import (
     build_modes,
     build_tasks,
@@ -57,7 +57,7 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
         seed=ctx.seed,
     )
     jobs = [EpisodeJob(t.episode, t.plan, mode, setup=t.setup, belief=t.belief) for t in tasks for mode in s.modes]
-    results = run_parallel(setup, jobs, ctx.workers, f"evaluate {ctx.scenario}", ctx.show_progress)
+    results = run_parallel(setup, jobs, ctx.executor, f"evaluate {ctx.scenario}", ctx.show_progress)
     table = outcomes_table(results)
     ctx.tracker.log_table(table, "tables/episodes.csv")
     per_mode = _mode_summary(table, list(s.modes))
@@ -143,7 +143,7 @@ def _table_iii_row(scenario: str, c: ModeComparison, paper: dict) -> dict[str, o
 
 def _oracle(ctx: RunContext, s: ExecutionScenario, setup: ExecutionSetup, tasks: Sequence[EpisodeTask], table: pd.DataFrame) -> None:
     """The oracle's time per episode, and the share of its gain that ``oracle.like`` achieves."""
-    results = run_parallel(setup, oracle_jobs(tasks, s.oracle.points_per_parameter), ctx.workers,
+    results = run_parallel(setup, oracle_jobs(tasks, s.oracle.points_per_parameter), ctx.executor,
                            "oracle (grid in simulation)", ctx.show_progress)
     best = best_times(results)
     wide = table.pivot(index="episode", columns="mode", values=["duration_s", "success"])
@@ -176,7 +176,7 @@ def _figures(ctx: RunContext, s: ExecutionScenario, setup: ExecutionSetup, tasks
     modes = list(s.modes)
     n = s.figures.trajectories
     shown = [t.episode for t in tasks[:n]]
-    recorded = run_episodes(setup, [j for j in jobs if j.episode in shown], record_trajectory=True)
+    recorded = _rerun(ctx, setup, [j for j in jobs if j.episode in shown])
     if s.task.letters is not None:
         figure = execution_plots.letters_figure(recorded, [t.plan for t in tasks[:n]], modes)
         _log_figure(ctx, figure, "figures/letters_joint_space.png")
@@ -184,7 +184,7 @@ def _figures(ctx: RunContext, s: ExecutionScenario, setup: ExecutionSetup, tasks
         _log_figure(ctx, execution_plots.top_down_figure(recorded, modes), "figures/trajectories_top_down.png")
         asserted = execution_plots.shown_asserted(table, n)
         if asserted:
-            again = run_episodes(setup, [j for j in jobs if j.episode in asserted], record_trajectory=True)
+            again = _rerun(ctx, setup, [j for j in jobs if j.episode in asserted])
             figure = execution_plots.top_down_figure(again, modes, "asserted subgoals (arrows: the pose the leg drives to), ball (orange)")
             _log_figure(ctx, figure, "figures/asserted_subgoals.png")
     vary = s.figures.search_space_parameter
@@ -192,6 +192,11 @@ def _figures(ctx: RunContext, s: ExecutionScenario, setup: ExecutionSetup, tasks
         chosen = {m: dict(o.free_values) for e, m, o in results if e == tasks[0].episode}
         figure = execution_plots.search_space_figure(tasks[0].plan, setup.predictors, vary, chosen)
         _log_figure(ctx, figure, f"figures/search_space_{vary}.png")
+
+
+def _rerun(ctx: RunContext, setup: ExecutionSetup, jobs: Sequence[EpisodeJob]):
+    """The jobs executed again, recording trajectories (seeded: the same executions)."""
+    return run_parallel(setup, jobs, ctx.executor, "figures", False, record_trajectory=True)
 
 
 def _log_figure(ctx: RunContext, figure, path: str) -> None:
