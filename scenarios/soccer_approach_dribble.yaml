@@ -42,12 +42,10 @@ models:                        # approach_ball is goto_pose towards the pose beh
   goto_pose_near_ball:
     action: goto_pose
 checks:
-  approach_ball:               # approach only where the failure model is sure ...
-    model: approach_ball
-    min_success_probability: 0.9
-    laplace: true              # ... counting a small pure leaf as less sure (s+1)/(n+2) ...
-    margins: {x: 0.1, y: 0.1, phi: 0.15}   # ... also with the start off by goto_pose's goal tolerance
-    failure_cost_s: 30.0
+  approach_ball:               # approach only where the guard (24000 approaches, extra trees) is sure,
+    model: approach_ball_guard # and pay for the remaining risk: refinement must never buy speed with
+    min_success_probability: 0.9   # failures, so a collision costs as much as five whole episodes
+    failure_cost_s: 100.0
   dribble_ball:
     model: dribble_ball
     min_success_probability: 0.9
@@ -78,9 +76,9 @@ assertions:
       near: {x: [ball_x, 2.0], y: [ball_y, 2.0]}
 optimizer_settings:            # per optimizer (by name): stop once the summed predicted duration
   genetic: {tol: 0.01}         # improves by < 10 ms over `patience` generations
-oracle:
+oracle:                        # brute force: 16 approach headings x 4 speeds at the ball, executed
   episodes: 30
-  points_per_parameter: 8
+  points_per_parameter: {pos2.phi: 16, pos2.v: 4}
   like: refined
 figures:
   trajectories: 3

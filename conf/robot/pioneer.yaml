@@ -6,6 +6,7 @@ defaults:
   - /action@actions.approach_ball: approach_ball
   - /action@actions.goto_pose_near_ball: goto_pose_near_ball
   - /action@actions.approach_ball_from_subgoal: approach_ball_from_subgoal
+  - /action@actions.approach_ball_guard: approach_ball_guard
   - _self_
 
 name: pioneer

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import replace
-from typing import Sequence
+from typing import Mapping, Sequence
 
 import numpy as np
 
@@ -26,16 +26,28 @@ def oracle_mode(like: Mode) -> Mode:
     return replace(like, name=ORACLE_MODE, parameters="fixed")
 
 
-def oracle_jobs(tasks: Sequence[EpisodeTask], points: int) -> list[EpisodeJob]:
-    """Every grid combination of each task's free parameters, pinned."""
+DEFAULT_POINTS = 5
+
+
+def oracle_jobs(tasks: Sequence[EpisodeTask], points: int | Mapping[str, int]) -> list[EpisodeJob]:
+    """Every grid combination of each task's free parameters, pinned (``points``: per free
+    parameter, or one number for all; an angle's range is a circle, so its grid leaves out the
+    duplicate end)."""
     jobs = []
     for task in tasks:
         low, high = task.plan.bounds
-        axes = [np.linspace(lo, hi, points) for lo, hi in zip(low, high)]
+        axes = [_axis(name, lo, hi, points) for name, lo, hi in zip(task.plan.free_names, low, high)]
         for combo in itertools.product(*axes):
             pinned = dict(zip(task.plan.free_names, map(float, combo)))
             jobs.append(EpisodeJob(task.episode, task.plan, ORACLE_MODE, pinned, task.setup, task.belief))
     return jobs
+
+
+def _axis(name: str, low: float, high: float, points: int | Mapping[str, int]) -> np.ndarray:
+    n = points if isinstance(points, int) else points.get(name, DEFAULT_POINTS)
+    if name.endswith("phi") and np.isclose(high - low, 2 * np.pi, atol=1e-3):
+        return np.linspace(low, high, n, endpoint=False)
+    return np.linspace(low, high, n)
 
 
 def best_times(results: Sequence[tuple[int, str, ChainOutcome]]) -> dict[int, float]:

@@ -176,7 +176,8 @@ class OracleSettings:
     bounds what refinement could gain."""
 
     episodes: int = bounded(NON_NEGATIVE, 0)
-    points_per_parameter: int = bounded(Interval(2), 5)
+    points_per_parameter: int | Mapping[str, int] = bounded(Interval(2), 5)
+    """Grid points per free parameter: one number for all, or per parameter name (others: 5)."""
     like: str = "refined"
     bootstrap_samples: int = bounded(Interval(100), 2000)
 

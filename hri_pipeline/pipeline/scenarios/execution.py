@@ -9,7 +9,7 @@ improvement and t-test) and on all episodes with a retry penalty per failure; se
 
 from __future__ import annotations
 
-from typing import Sequence
+from typing import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
@@ -17,6 +17,7 @@ import pandas as pd
 from hri_pipeline.pipeline import execution_plots
 from hri_pipeline.pipeline.comparison import ModeComparison, compare_modes, oracle_share
 from hri_pipeline.pipeline.context import RunContext
+from hri_pipeline.pipeline.errors import ConfigError
 from hri_pipeline.pipeline.evaluation import EpisodeJob, ExecutionSetup, outcomes_table, run_parallel
 from hri_pipeline.pipeline.execution_setup import (
     build_modes,
@@ -143,6 +144,11 @@ def _table_iii_row(scenario: str, c: ModeComparison, paper: dict) -> dict[str, o
 
 def _oracle(ctx: RunContext, s: ExecutionScenario, setup: ExecutionSetup, tasks: Sequence[EpisodeTask], table: pd.DataFrame) -> None:
     """The oracle's time per episode, and the share of its gain that ``oracle.like`` achieves."""
+    points = s.oracle.points_per_parameter
+    unknown = sorted(set(points) - set(tasks[0].plan.free_names)) if isinstance(points, Mapping) else []
+    if unknown:
+        raise ConfigError(f"scenario.oracle.points_per_parameter names {unknown}, not free parameters of the task "
+                          f"({list(tasks[0].plan.free_names)})")
     results = run_parallel(setup, oracle_jobs(tasks, s.oracle.points_per_parameter), ctx.executor,
                            "oracle (grid in simulation)", ctx.show_progress)
     best = best_times(results)

@@ -1,0 +1,7 @@
+# Failure prediction by extremely randomised trees: averaged leaves of many deep, randomly split
+# trees give a smooth success probability near the Fail/Success border, where refinement looks
+# for its choices (the guard of the soccer approach, conf/action/approach_ball_guard.yaml).
+_target_: sklearn.ensemble.ExtraTreesClassifier
+n_estimators: 100
+min_samples_leaf: 2
+random_state: ${seed}
