@@ -3,5 +3,5 @@
 # for its choices (the guard of the soccer approach, conf/action/approach_ball_guard.yaml).
 _target_: sklearn.ensemble.ExtraTreesClassifier
 n_estimators: 100
-min_samples_leaf: 2
+min_samples_leaf: 10     # leaves of >= 10 approaches resolve risks of a few %: tuned on development seed 101 only
 random_state: ${seed}
