@@ -44,8 +44,8 @@ models:                        # approach_ball is goto_pose towards the pose beh
 checks:
   approach_ball:               # approach only where the guard (24000 approaches, extra trees) is sure,
     model: approach_ball_guard # and pay for the remaining risk: refinement must never buy speed with
-    min_success_probability: 0.9   # failures, so a collision costs as much as five whole episodes
-    failure_cost_s: 100.0
+    min_success_probability: 0.9   # failures, so a collision costs as much as 2.5 whole episodes
+    failure_cost_s: 50.0       # (development seed 101: 0.2 expected collisions per 100 episodes; 30 s: 1.2)
   dribble_ball:
     model: dribble_ball
     min_success_probability: 0.9
