@@ -7,3 +7,4 @@ min_sd_fraction: 0.05
 pruning: true
 smoothing: true
 smoothing_k: 15.0
+clip_to_leaf_range: true       # a leaf predicts within the durations it was fitted on (not M5: see models/model_tree.py)

@@ -2,7 +2,9 @@
 
 Node ``i`` is a leaf when ``left[i] == -1``. Rows go left when ``X[:, feature[i]] <=
 threshold[i]``. ``node_coef``/``node_intercept`` hold each node's own (unsmoothed) linear
-model; ``coef``/``intercept`` hold the model that predicts at each leaf (smoothed or not).
+model; ``coef``/``intercept`` hold the model that predicts at each leaf (smoothed or not), and
+``y_low``/``y_high`` (optional) the range of training targets reaching each node, within which
+a leaf's prediction is kept.
 Traversal is vectorised: all rows advance one level per step, leaves point to themselves.
 """
 
@@ -31,6 +33,8 @@ class FlatTree:
     node_intercept: np.ndarray  # (n_nodes,)
     coef: np.ndarray  # (n_nodes, n_features) prediction model (used at leaves)
     intercept: np.ndarray  # (n_nodes,)
+    y_low: np.ndarray | None = None  # (n_nodes,) smallest training target at the node (None: no clipping)
+    y_high: np.ndarray | None = None  # (n_nodes,) largest
 
     def __getstate__(self) -> dict:
         """Pickle the arrays only, not the traversal caches (models stay loadable by code
@@ -92,7 +96,8 @@ class FlatTree:
         return out
 
     def predict(self, X: np.ndarray) -> np.ndarray:
-        """Tree traversal plus one dot product with the reached leaf's model."""
+        """Tree traversal plus one dot product with the reached leaf's model, clipped into
+        the leaf's training-target range when the tree has one."""
         X = np.ascontiguousarray(X, dtype=np.float64)
         out = np.empty(X.shape[0], dtype=np.float64)
         arrays = self._traversal_arrays
@@ -100,9 +105,10 @@ class FlatTree:
         for start in range(0, X.shape[0], _CHUNK_ROWS):
             rows = X[start : start + _CHUNK_ROWS]
             node = _descend(rows, arrays, depth)
-            out[start : start + _CHUNK_ROWS] = (
-                np.einsum("ij,ij->i", rows, self.coef[node]) + self.intercept[node]
-            )
+            predicted = np.einsum("ij,ij->i", rows, self.coef[node]) + self.intercept[node]
+            if self.y_low is not None:
+                predicted = np.clip(predicted, self.y_low[node], self.y_high[node])
+            out[start : start + _CHUNK_ROWS] = predicted
         return out
 
 

@@ -72,11 +72,12 @@ def install_models(tree: GrownTree, X: np.ndarray, y: np.ndarray, opts: ModelOpt
         else:
             referenced[node] = candidates | fit.used
             abs_error[node], n_params[node] = sub_error, sub_params
-    return _compact(tree, is_leaf, fits, p)
+    return _compact(tree, is_leaf, fits, p, y)
 
 
-def _compact(tree: GrownTree, is_leaf: np.ndarray, fits: list[LinearFit | None], p: int) -> FlatTree:
-    """Keep the nodes reachable through non-leaves, renumbered in depth-first preorder."""
+def _compact(tree: GrownTree, is_leaf: np.ndarray, fits: list[LinearFit | None], p: int, y: np.ndarray) -> FlatTree:
+    """Keep the nodes reachable through non-leaves, renumbered in depth-first preorder, with
+    each node's training-target range."""
     order: list[int] = []
     stack = [0]
     while stack:
@@ -106,6 +107,8 @@ def _compact(tree: GrownTree, is_leaf: np.ndarray, fits: list[LinearFit | None],
         node_intercept=node_intercept,
         coef=node_coef.copy(),
         intercept=node_intercept.copy(),
+        y_low=np.asarray([y[tree.rows[node]].min() for node in old]),
+        y_high=np.asarray([y[tree.rows[node]].max() for node in old]),
     )
 
 

@@ -12,6 +12,7 @@ product.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import replace
 from numbers import Integral, Real
 
 import numpy as np
@@ -51,6 +52,10 @@ class M5ModelTree(RegressorMixin, BaseEstimator):
     attribute_elimination : greedily drop model attributes while the adjusted error does not rise.
     pruning_penalty : ``c`` in the estimate ``(n + c v) / (n - v) * MAE`` (M5: 1, Weka: 2).
     ridge_alpha : ridge penalty ``alpha * n`` on standardised features (numerical safety).
+    clip_to_leaf_range : keep each prediction within the training targets of the leaf it
+        reaches. A leaf's linear model, fitted on few rows, can run far off between and beyond
+        them (a goto_pose leaf predicted -1.7 s for a 5 s drive), and an optimiser finds exactly
+        such points. Not M5; Cubist bounds its rules' predictions likewise.
 
     Attributes
     ----------
@@ -72,6 +77,7 @@ class M5ModelTree(RegressorMixin, BaseEstimator):
         attribute_elimination: bool = True,
         pruning_penalty: float = 1.0,
         ridge_alpha: float = 1e-6,
+        clip_to_leaf_range: bool = True,
     ) -> None:
         self.min_samples_split = min_samples_split
         self.min_samples_leaf = min_samples_leaf
@@ -85,6 +91,7 @@ class M5ModelTree(RegressorMixin, BaseEstimator):
         self.attribute_elimination = attribute_elimination
         self.pruning_penalty = pruning_penalty
         self.ridge_alpha = ridge_alpha
+        self.clip_to_leaf_range = clip_to_leaf_range
 
     def _check_params(self) -> None:
         def need(ok: bool, what: str) -> None:
@@ -101,6 +108,7 @@ class M5ModelTree(RegressorMixin, BaseEstimator):
             value = getattr(self, name)
             need(isinstance(value, Real) and not isinstance(value, bool) and np.isfinite(value) and value >= 0,
                  f"{name} must be a finite number >= 0, got {value!r}")
+        need(isinstance(self.clip_to_leaf_range, bool), f"clip_to_leaf_range must be a bool, got {self.clip_to_leaf_range!r}")
         need(self.split_criterion in _SPLIT_CRITERIA,
              f"split_criterion must be one of {_SPLIT_CRITERIA}, got {self.split_criterion!r}")
         need(self.model_features in _MODEL_FEATURES,
@@ -131,6 +139,8 @@ class M5ModelTree(RegressorMixin, BaseEstimator):
         tree = install_models(grown, X, y, opts)
         if self.smoothing:
             tree = fold_smoothing(tree, float(self.smoothing_k))
+        if not self.clip_to_leaf_range:
+            tree = replace(tree, y_low=None, y_high=None)
         self.tree_: FlatTree = tree
         self.n_nodes_ = tree.n_nodes
         self.n_leaves_ = int(tree.is_leaf.sum())
