@@ -101,7 +101,7 @@ def test_linear_data_gives_one_leaf() -> None:
 @pytest.mark.parametrize("model_features", ["all", "subtree"])
 def test_folded_smoothing_equals_path_smoothing(data, model_features) -> None:
     (X, y), (X_test, _) = data
-    model = M5ModelTree(smoothing=True, smoothing_k=15.0, model_features=model_features).fit(X[:800], y[:800])
+    model = M5ModelTree(smoothing=True, smoothing_k=15.0, model_features=model_features, clip_to_leaf_range=False).fit(X[:800], y[:800])
     assert model.depth_ >= 3
     rows = X_test[:300]
     np.testing.assert_allclose(model.predict(rows), reference_smoothed(model.tree_, rows, 15.0), rtol=1e-10, atol=1e-10)
@@ -115,7 +115,7 @@ def test_unsmoothed_leaves_keep_their_own_models(data) -> None:
 
 def test_vectorised_predict_equals_reference_traversal(data) -> None:
     (X, y), (X_test, _) = data
-    model = M5ModelTree(pruning=False).fit(X, y)
+    model = M5ModelTree(pruning=False, clip_to_leaf_range=False).fit(X, y)
     assert model.depth_ >= 8
     np.testing.assert_allclose(model.predict(X_test), reference_traversal(model.tree_, X_test), rtol=1e-12)
     # rows exactly on thresholds go left
@@ -198,3 +198,21 @@ def test_pickled_tree_keeps_predictions_but_not_its_traversal_cache():
     state = model.tree_.__getstate__()
     assert "_traversal_arrays" not in state and "max_depth" not in state
     np.testing.assert_array_equal(pickle.loads(pickle.dumps(model)).predict(X), before)
+
+
+def test_leaf_predictions_stay_within_the_leafs_training_targets() -> None:
+    # two clusters of a steep line, far apart: one leaf per cluster, whose linear models
+    # would run far beyond their targets between and outside the clusters
+    rng = np.random.default_rng(3)
+    x = np.concatenate([rng.uniform(0.0, 1.0, 60), rng.uniform(9.0, 10.0, 60)])
+    y = np.where(x < 5, 10.0 - 8.0 * x, 2.0 + 8.0 * (x - 9.0)) + 0.01 * rng.standard_normal(x.size)
+    X, queries = x[:, None], np.array([[-3.0], [4.0], [13.0]])
+    free = M5ModelTree(clip_to_leaf_range=False, smoothing=False).fit(X, y)
+    clipped = M5ModelTree(smoothing=False).fit(X, y)
+    assert free.predict(queries).max() > y.max() + 5.0  # unclipped: far beyond every target
+    tree = clipped.tree_
+    leaves = tree.apply(queries)
+    predicted = clipped.predict(queries)
+    assert np.all(predicted >= tree.y_low[leaves]) and np.all(predicted <= tree.y_high[leaves])
+    assert y.min() - 1e-9 <= predicted.min() and predicted.max() <= y.max() + 1e-9
+    np.testing.assert_allclose(clipped.predict(X), free.predict(X), atol=0.05)  # inside the data: the same fit
