@@ -10,7 +10,7 @@ paper:                  # the paper's Table I, printed beside our figures
     goto_pose: {n: 750, mean_s: 6.2, mae_s: 0.22, relative_mae_pct: 3.5}
     dribble_ball: {n: 750, mean_s: 7.4, mae_s: 0.29, relative_mae_pct: 3.9}
   b21:
-    goto_pose: {n: 2200, mean_s: 9.0, mae_s: 0.52, relative_mae_pct: 5.8}
+    navigate: {n: 2200, mean_s: 9.0, mae_s: 0.52, relative_mae_pct: 5.8}   # the paper's B21 goToPose
     reach: {n: 2200, mean_s: 2.6, mae_s: 0.10, relative_mae_pct: 3.8}
   powercube:
     reach: {n: 1100, mean_s: 2.9, mae_s: 0.21, relative_mae_pct: 7.2}

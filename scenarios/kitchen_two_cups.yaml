@@ -56,9 +56,10 @@ belief_sampler:                # same topology, randomly displaced (m, rad)
   spot_b2.y: {plus: table_b.y, low: -0.25, high: 0.1}
 baseline_mode: greedy
 refined_mode: chain           # subgoal refinement over the whole remaining chain (issue: "over the chain")
-failure_models:                # each arm skill's own failure model (unreachable, missed grasp, ...)
-  pick_up: pick_up             # guards where the base may stand
-  put_down: put_down
+failure_models:                # each skill's own failure model: the arm's (unreachable, missed grasp,
+  pick_up: pick_up             # ...) guard where the base may stand, the drive's (no path, touched a
+  put_down: put_down           # table, timed out) which stand poses it reaches
+  navigate: navigate
 min_success_probability: 0.9   # stand only where the failure model is sure ...
 failure_margins:               # ... also with the base off by goto_pose's goal tolerance (0.1 m,
   x: 0.17                      # 0.15 rad) in any direction plus ~1-2 cm of where the hand holds

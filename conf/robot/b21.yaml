@@ -2,7 +2,7 @@
 # 6-DOF arm (pybullet_data's xarm6, scaled x1.4, standing in for its PowerCube arm) and a
 # constraint gripper. See hri_pipeline/sim/kitchen.py.
 defaults:
-  - /action@actions.goto_pose: goto_pose
+  - /action@actions.navigate: navigate
   - /action@actions.reach: b21_reach
   - /action@actions.pick_up: pick_up
   - /action@actions.put_down: put_down
@@ -25,19 +25,25 @@ world:
                                       # further out, base and shoulder accelerate slower
   physics_hz: 60.0
   control_hz: 20.0
+navigation:             # the kitchen's path planner: the navigate skill's and its feature space's
+  _target_: hri_pipeline.navigation.PathPlanner
+  table_size_m: [1.5, 1.0]            # pybullet_data's table top (navigate checks the world's)
+  clearance_m: 0.3                    # path segments keep this far from every table top ...
+  corner_margin_m: 0.45               # ... and turn at the tables' corners grown by this
+  approach_m: [0.6, 0.3, 0.0]         # straight final approach along the goal heading (longest that fits)
+  body_radius_m: 0.09                 # the arm column (the only part above a table's underside) touches a table closer
+  room_length_m: ${robot.world.room_length_m}
+  room_width_m: ${robot.world.room_width_m}
+  wall_clearance_m: 0.3               # the base's radius (0.26 m) and a little
+  min_table_gap_m: 1.0                # layouts with tables closer than this are refused
 actions:
-  goto_pose:
-    n_train: 2200       # paper Table I (B21 goToPose): 2200 episodes
+  navigate:
     skill:
-      v_max_mps: ${robot.world.v_max_mps}
-      a_max_mps2: ${robot.world.a_max_mps2}
-      omega_max_radps: ${robot.world.omega_max_radps}
-    sampler:            # anywhere in the room (7 x 5 m usable), stopping at the goal
-      x: {low: -3.5, high: 3.5}
-      y: {low: -2.5, high: 2.5}
-      phi: {low: -3.14159, high: 3.14159}
-      v: {low: 0.0, high: 0.5}
-      x_g: {like: x}
-      y_g: {like: y}
-      phi_g: {like: phi}
-      v_g: {value: 0.0}
+      planner: ${robot.navigation}
+      goto_pose:
+        _target_: hri_pipeline.skills.goto_pose.GotoPose
+        v_max_mps: ${robot.world.v_max_mps}
+        a_max_mps2: ${robot.world.a_max_mps2}
+        omega_max_radps: ${robot.world.omega_max_radps}
+    features:
+      planner: ${robot.navigation}

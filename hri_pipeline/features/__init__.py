@@ -4,6 +4,7 @@ from hri_pipeline.features.base import FeatureSpace, RawFeatures, wrap_angle
 from hri_pipeline.features.base_frame import TargetInBaseFrame
 from hri_pipeline.features.goal_frame import GoalFrameFeatures
 from hri_pipeline.features.joint import JointFeatures
+from hri_pipeline.features.path import PathFeatures
 from hri_pipeline.features.pose import PoseFeatures
 
-__all__ = ["FeatureSpace", "GoalFrameFeatures", "JointFeatures", "PoseFeatures", "RawFeatures", "TargetInBaseFrame", "wrap_angle"]
+__all__ = ["FeatureSpace", "GoalFrameFeatures", "JointFeatures", "PathFeatures", "PoseFeatures", "RawFeatures", "TargetInBaseFrame", "wrap_angle"]

@@ -11,6 +11,8 @@ mappings ``{?from: ...}`` the ``?`` is eaten by YAML, so use block style or leav
         parameters:
           ?from: {x: x, y: y, phi: phi, v: v}        # attribute of the object -> skill parameter
           ?to:   {x: x_g, y: y_g, phi: phi_g, v: v_g}
+        context:                 # optional: skill parameters bound to belief expressions in
+          ball_x: ball.x         #   every step of the action (what it must know of the world)
     bind:                        # predicate holding in the initial state (link from step 0)
       robot:                     #   -> attributes of an argument := belief expressions
         ?p: {x: robot.x, y: robot.y, phi: robot.phi, v: robot.v}
@@ -132,22 +134,24 @@ class Range:
 
 @dataclass(frozen=True)
 class ActionBinding:
-    """Which skill a PDDL action runs and which skill parameters each PDDL parameter feeds."""
+    """Which skill a PDDL action runs, which skill parameters each PDDL parameter feeds, and
+    which are bound to belief expressions in every step (``context``: e.g. the positions of the
+    tables a drive must go around)."""
 
     action: str
     skill: str | None
     parameters: tuple[tuple[str, tuple[tuple[str, str], ...]], ...]  # pddl param -> (attr, skill param)
+    context: tuple[tuple[str, Expr], ...] = ()  # skill param -> belief expression
 
     def __post_init__(self) -> None:
         seen: dict[str, str] = {}
-        for param, attrs in self.parameters:
-            for attr, skill_param in attrs:
-                if skill_param in seen:
-                    raise BindingSpecError(
-                        f"action {self.action}: skill parameter {skill_param!r} fed by both "
-                        f"{seen[skill_param]} and ?{param}.{attr}"
-                    )
-                seen[skill_param] = f"?{param}.{attr}"
+        feeds = [(sp, f"?{param}.{attr}") for param, attrs in self.parameters for attr, sp in attrs]
+        for skill_param, source in feeds + [(sp, f"context {expr}") for sp, expr in self.context]:
+            if skill_param in seen:
+                raise BindingSpecError(
+                    f"action {self.action}: skill parameter {skill_param!r} fed by both {seen[skill_param]} and {source}"
+                )
+            seen[skill_param] = source
 
     def source_of(self, skill_param: str) -> tuple[str, str] | None:
         """``(pddl parameter, attribute)`` feeding ``skill_param``, or ``None``."""
@@ -157,9 +161,13 @@ class ActionBinding:
                     return param, attr
         return None
 
+    def context_of(self, skill_param: str) -> Expr | None:
+        """The belief expression bound to ``skill_param`` by ``context``, or ``None``."""
+        return dict(self.context).get(skill_param)
+
     @property
     def skill_parameters(self) -> tuple[str, ...]:
-        return tuple(sp for _, attrs in self.parameters for _, sp in attrs)
+        return tuple(sp for _, attrs in self.parameters for _, sp in attrs) + tuple(sp for sp, _ in self.context)
 
 
 @dataclass(frozen=True)
@@ -256,7 +264,7 @@ def parse_bindings(spec: Mapping[str, Any]) -> BindingSpec:
     actions = []
     for name, body in _mapping(spec.get("actions"), "actions").items():
         body = _mapping(body, f"actions.{name}")
-        extra = set(body) - {"skill", "parameters"}
+        extra = set(body) - {"skill", "parameters", "context"}
         if extra:
             raise BindingSpecError(f"actions.{name}: unknown keys {sorted(extra)}")
         params = tuple(
@@ -266,10 +274,14 @@ def parse_bindings(spec: Mapping[str, Any]) -> BindingSpec:
             )
             for p, attrs in _mapping(body.get("parameters"), f"actions.{name}.parameters").items()
         )
+        context = tuple(
+            (str(sp), _expr(value, f"actions.{name}.context.{sp}"))
+            for sp, value in _mapping(body.get("context"), f"actions.{name}.context").items()
+        )
         skill = body.get("skill")
         if skill is not None and not isinstance(skill, str):
             raise BindingSpecError(f"actions.{name}.skill must be a string")
-        actions.append(ActionBinding(str(name), skill, params))
+        actions.append(ActionBinding(str(name), skill, params, context))
     ignore = spec.get("ignore") or []
     if not isinstance(ignore, (list, tuple)):
         raise BindingSpecError("ignore must be a list of predicate names")

@@ -5,6 +5,8 @@ initial state bind attributes to belief values; constraint predicates on any lin
 several ranges of one attribute compose by intersection. An attribute that ends with a single
 value is bound; otherwise it is one *free parameter* (``pos2.phi``), shared by every step
 that uses the object, which is what lets the optimiser refine the subgoal between two steps.
+Skill parameters that no PDDL parameter feeds may be bound by the action's ``context`` in the
+binding spec: belief expressions (the tables a drive must go around), the same in every step.
 """
 
 from __future__ import annotations
@@ -273,8 +275,13 @@ def instantiate(
         for name in skill_params:
             source = action.source_of(name)
             where = f"step {step.index} {step} -> {skill}.{name}"
+            if source is None and (context := action.context_of(name)) is not None:
+                params.append(StepParameter(name, value=context.evaluate({}, belief, f"{where} (context {context})")))
+                continue
             if source is None:
-                raise MissingBindingError(f"{where}: no PDDL parameter of {step.action} feeds it in the binding spec")
+                raise MissingBindingError(
+                    f"{where}: neither a PDDL parameter of {step.action} nor its context feeds it in the binding spec"
+                )
             try:
                 obj = step.argument(source[0])
             except KeyError as exc:

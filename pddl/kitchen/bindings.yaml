@@ -9,10 +9,16 @@ defaults:
   v: [0, 0.5]
 
 actions:
-  gotopose:
+  gotopose:                     # a drive around the tables (it stops at ?to: near makes v 0)
+    skill: navigate
     parameters:
       ?from: {x: x, y: y, phi: phi, v: v}
-      ?to: {x: x_g, y: y_g, phi: phi_g, v: v_g}
+      ?to: {x: x_g, y: y_g, phi: phi_g}
+    context:                    # the tables it must go around, from the belief
+      table_a_x: table_a.x
+      table_a_y: table_a.y
+      table_b_x: table_b.x
+      table_b_y: table_b.y
   pickup:
     parameters:
       ?l: &base {x: x, y: y, phi: phi}

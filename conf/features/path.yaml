@@ -1,0 +1,4 @@
+# A drive around furniture: features of the path the navigating skill's planner plans (length,
+# detour, turns; see hri_pipeline/features/path.py). `planner` must be the skill's planner.
+_target_: hri_pipeline.features.PathFeatures
+planner: ???

@@ -1,0 +1,79 @@
+"""Features of a planned path: what makes a drive around furniture take long.
+
+``PathFeatures`` runs the navigating skill's own path planner (``planner``: the same object
+configuration as the skill's, e.g. ``hri_pipeline.navigation.PathPlanner``; anything with
+``plan(start, goal, tables) -> paths`` with ``vertices``, ``counts``, ``found``, ``approach_m``)
+on the parameter columns and describes the path the skill will drive:
+
+- ``path_length``: metres along the path; ``straight_m``: the start-goal distance (their
+  difference is the detour);
+- ``start_turn``: how far the base turns before it drives off (the first segment's bearing
+  from the start heading); ``end_turn``: from the last segment into the goal heading;
+- ``corner_turn``, ``max_corner_turn``, ``n_corners``: the turns at the path's inner vertices
+  (sum, largest, count): each costs braking, a sharp one a turn in place;
+- ``approach_m``: the straight final approach along the goal heading; ``v``: start speed;
+- ``path_found``: 0 where no collision-free path exists (the skill fails at once as
+  ``unreachable``; the other columns then describe the straight segment), for failure models.
+
+All angles are unsigned (left and right turns cost the same).
+"""
+
+from __future__ import annotations
+
+from typing import Any, Sequence
+
+import numpy as np
+
+from hri_pipeline.features.base import Columns, gather, wrap_angle
+
+PATH_FEATURES = (
+    "path_length", "straight_m", "start_turn", "end_turn", "corner_turn", "max_corner_turn", "n_corners",
+    "approach_m", "v", "path_found",
+)
+
+
+class PathFeatures:
+    """Features of the path ``planner`` plans from the start to the goal among the tables."""
+
+    def __init__(
+        self,
+        planner: Any,
+        start: Sequence[str] = ("x", "y", "phi", "v"),
+        goal: Sequence[str] = ("x_g", "y_g", "phi_g"),
+        tables: Sequence[Sequence[str]] = (("table_a_x", "table_a_y"), ("table_b_x", "table_b_y")),
+    ) -> None:
+        if len(start) != 4 or len(goal) != 3:
+            raise ValueError("start names (x, y, phi, v) and goal (x, y, phi) parameters")
+        if not tables or any(len(pair) != 2 for pair in tables):
+            raise ValueError("tables must name (x, y) parameters per table")
+        self.planner = planner
+        self.start, self.goal = tuple(start), tuple(goal)
+        self.tables = tuple(tuple(pair) for pair in tables)
+        self.required_parameters = self.start + self.goal + tuple(p for pair in self.tables for p in pair)
+        self.names = PATH_FEATURES
+
+    def transform(self, columns: Columns) -> np.ndarray:
+        values = gather(columns, self.required_parameters, "path")
+        x, y, phi, v, x_g, y_g, phi_g = values[:7]
+        tables = np.stack(values[7:], axis=1).reshape(len(x), len(self.tables), 2)
+        paths = self.planner.plan(np.column_stack((x, y)), np.column_stack((x_g, y_g, phi_g)), tables)
+        points, counts = paths.vertices, paths.counts
+        n, m = points.shape[:2]
+        steps = np.diff(points, axis=1)
+        heading = np.arctan2(steps[..., 1], steps[..., 0])  # (n, m - 1)
+        rows = np.arange(n)
+        turns = np.abs(wrap_angle(np.diff(heading, axis=1)))  # at vertices 1 .. m - 2
+        inner = np.arange(1, m - 1)[None, :] <= (counts - 2)[:, None]
+        turns = np.where(inner, turns, 0.0)
+        return np.column_stack((
+            np.linalg.norm(steps, axis=-1).sum(axis=1),
+            np.hypot(x_g - x, y_g - y),
+            np.abs(wrap_angle(heading[:, 0] - phi)),
+            np.abs(wrap_angle(phi_g - heading[rows, counts - 2])),
+            turns.sum(axis=1),
+            turns.max(axis=1, initial=0.0),
+            (counts - 2).astype(float),
+            paths.approach_m,
+            v,
+            paths.found.astype(float),
+        ))

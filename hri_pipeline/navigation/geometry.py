@@ -1,0 +1,51 @@
+"""Vectorised plane geometry of axis-aligned boxes and segments (numpy only).
+
+Arrays broadcast: points and box corners are ``(..., 2)`` arrays (x, y).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+_EPS = 1e-9
+
+
+def point_box_distance(point: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
+    """Euclidean distance from ``point`` to the closed box [low, high] (0 inside)."""
+    gap = np.maximum(np.maximum(low - point, point - high), 0.0)
+    return np.hypot(gap[..., 0], gap[..., 1])
+
+
+def inside_box(point: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
+    """Whether ``point`` lies strictly inside the box (not on its boundary)."""
+    return np.all((point > low + _EPS) & (point < high - _EPS), axis=-1)
+
+
+def segment_hits_box(start: np.ndarray, end: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
+    """Whether the segment start-end passes through the open interior of the box (Liang-Barsky
+    clipping): running along a side or touching a corner does not count."""
+    start, end, low, high = np.broadcast_arrays(start, end, low, high)
+    d = end - start
+    t0 = np.zeros(start.shape[:-1])
+    t1 = np.ones(start.shape[:-1])
+    inside = np.ones(start.shape[:-1], dtype=bool)
+    for axis in (0, 1):
+        p, dp, lo, hi = start[..., axis], d[..., axis], low[..., axis], high[..., axis]
+        still = np.abs(dp) < _EPS
+        inside &= ~still | ((p > lo + _EPS) & (p < hi - _EPS))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ta, tb = (lo - p) / dp, (hi - p) / dp
+        t0 = np.where(still, t0, np.maximum(t0, np.minimum(ta, tb)))
+        t1 = np.where(still, t1, np.minimum(t1, np.maximum(ta, tb)))
+    return inside & (t1 - t0 > _EPS)
+
+
+def headings(points: np.ndarray) -> np.ndarray:
+    """Direction (rad) of each segment of polylines ``(..., m, 2)``: ``(..., m - 1)``."""
+    d = np.diff(points, axis=-2)
+    return np.arctan2(d[..., 1], d[..., 0])
+
+
+def wrap(angle: np.ndarray) -> np.ndarray:
+    """Wrap angles to [-pi, pi)."""
+    return (np.asarray(angle, dtype=float) + np.pi) % (2.0 * np.pi) - np.pi
