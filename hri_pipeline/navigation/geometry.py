@@ -23,21 +23,18 @@ def inside_box(point: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarr
 
 def segment_hits_box(start: np.ndarray, end: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
     """Whether the segment start-end passes through the open interior of the box (Liang-Barsky
-    clipping): running along a side or touching a corner does not count."""
-    start, end, low, high = np.broadcast_arrays(start, end, low, high)
-    d = end - start
-    t0 = np.zeros(start.shape[:-1])
-    t1 = np.ones(start.shape[:-1])
-    inside = np.ones(start.shape[:-1], dtype=bool)
-    for axis in (0, 1):
-        p, dp, lo, hi = start[..., axis], d[..., axis], low[..., axis], high[..., axis]
-        still = np.abs(dp) < _EPS
-        inside &= ~still | ((p > lo + _EPS) & (p < hi - _EPS))
-        with np.errstate(divide="ignore", invalid="ignore"):
-            ta, tb = (lo - p) / dp, (hi - p) / dp
-        t0 = np.where(still, t0, np.maximum(t0, np.minimum(ta, tb)))
-        t1 = np.where(still, t1, np.minimum(t1, np.maximum(ta, tb)))
-    return inside & (t1 - t0 > _EPS)
+    clipping): running along a side or touching a corner does not count. (On an axis the
+    segment does not move along, the slab bounds are +-inf outside it and NaN on its boundary,
+    which ``fmin``/``fmax`` skip, so a segment on the boundary never enters.)"""
+    t0, t1 = 0.0, 1.0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for axis in (0, 1):
+            p = start[..., axis]
+            d = end[..., axis] - p
+            ta, tb = (low[..., axis] - p) / d, (high[..., axis] - p) / d
+            t0 = np.fmax(t0, np.fmin(ta, tb))
+            t1 = np.fmin(t1, np.fmax(ta, tb))
+    return t1 - t0 > _EPS
 
 
 def headings(points: np.ndarray) -> np.ndarray:

@@ -20,7 +20,7 @@ duration model use the same planner (``hri_pipeline.navigation`` imports nothing
 
 from __future__ import annotations
 
-import math
+import functools
 from dataclasses import dataclass
 from typing import Sequence
 
@@ -156,45 +156,64 @@ class PathPlanner:
         low, high = self._boxes(tables)
         start = self._clear_of_tables(start, low, high)
         g = goal[:, :2]
-        layouts, which = np.unique(tables.reshape(n, -1), axis=0, return_inverse=True)
-        which = which.reshape(-1)
-        corners, corner_ok, distance, nxt = self._corner_graph(layouts.reshape(len(layouts), -1, 2))
-        corners, corner_ok, distance, nxt = corners[which], corner_ok[which], distance[which], nxt[which]
-
-        clear_start = self._own_clearance(start, low, high)  # (n, k)
-        clear_goal = self._own_clearance(g, low, high)
-        goal_ok = self.layouts_ok(tables) & self.in_room(g) & ~self.touches_table(g[:, None], tables)[:, 0]
-        direction = np.stack((np.cos(goal[:, 2]), np.sin(goal[:, 2])), axis=-1)
-        approach = np.asarray(self.approach_m)
-        points = g[:, None, :] - approach[None, :, None] * direction[:, None, :]  # (n, j, 2)
-        clear_point = self._own_clearance(points, low[:, None], high[:, None])  # (n, j, k)
-        point_ok = goal_ok[:, None] & self.in_room(points) & ~self.touches_table(points, tables)
-        point_ok &= (approach[None, :] == 0.0) | ~self._blocked(
-            points, g[:, None], np.minimum(clear_point, clear_goal[:, None]), low[:, None], high[:, None]
+        corners, corner_ok, distance, nxt = self._corner_graphs(tables)
+        flat = tables.reshape(n, -1)
+        # the start's and the goal's side of the graph, once per distinct start and goal (an
+        # optimiser's candidates share the start, a failure check's margins move only it)
+        s_rows, s_of = _distinct(np.concatenate((start, flat), axis=1))
+        reach, first_for, clear_start = self._start_side(
+            start[s_rows], low[s_rows], high[s_rows], corners[s_rows], corner_ok[s_rows], distance[s_rows]
         )
-
-        wide = np.full(corners.shape[:2] + clear_start.shape[1:], self.clearance_m)  # (n, c, k)
-        to_corner = np.linalg.norm(corners - start[:, None], axis=-1)
-        to_corner[~corner_ok | self._blocked(start[:, None], corners, np.minimum(clear_start[:, None], wide), low[:, None], high[:, None])] = np.inf
-        from_corner = np.linalg.norm(points[:, None] - corners[:, :, None], axis=-1)  # (n, c, j)
-        blocked = self._blocked(
-            corners[:, :, None], points[:, None], np.minimum(wide[:, :, None], clear_point[:, None]),
-            low[:, None, None], high[:, None, None],
+        g_rows, g_of = _distinct(np.concatenate((goal, flat), axis=1))
+        points, point_ok, clear_point, from_corner = self._goal_side(
+            goal[g_rows], tables[g_rows], low[g_rows], high[g_rows], corners[g_rows], corner_ok[g_rows]
         )
-        from_corner[blocked | ~corner_ok[:, :, None]] = np.inf
-        direct = np.linalg.norm(points - start[:, None], axis=-1)  # (n, j)
-        direct[self._blocked(start[:, None], points, np.minimum(clear_start[:, None], clear_point), low[:, None], high[:, None])] = np.inf
-        via = to_corner[:, :, None, None] + distance[:, :, :, None] + from_corner[:, None, :, :]  # (n, c1, c2, j)
-        flat = via.reshape(n, -1, len(approach))
-        best_via = flat.min(axis=1)
-        cost = np.where(point_ok, np.minimum(direct, best_via), np.inf)
-        found_j = np.isfinite(cost)
+        points, point_ok, clear_point, from_corner = points[g_of], point_ok[g_of], clear_point[g_of], from_corner[g_of]
+        via = reach[s_of][:, None, :] + from_corner  # (n, approach, last corner)
+        best_via = via.min(axis=2)
+        direct = np.linalg.norm(points - start[:, None], axis=-1)  # (n, approach)
+        blocked = self._blocked(start[:, None], points, np.minimum(clear_start[s_of][:, None], clear_point),
+                                low[:, None], high[:, None])
+        direct[blocked] = np.inf
+        found_j = point_ok & np.isfinite(np.minimum(direct, best_via))
         chosen = np.argmax(found_j, axis=1)  # the longest approach that works (0 when none does)
         rows = np.arange(n)
         found = found_j[rows, chosen]
         use_corners = found & (best_via[rows, chosen] < direct[rows, chosen])
-        first, last = np.unravel_index(flat[rows, :, chosen].argmin(axis=1), distance.shape[1:])
-        return self._assemble(start, g, corners, nxt, points[rows, chosen], approach[chosen], found, use_corners, first, last)
+        last = via[rows, chosen].argmin(axis=1)
+        first = first_for[s_of, last]
+        approach = np.asarray(self.approach_m)[chosen]
+        return self._assemble(start, g, corners, nxt, points[rows, chosen], approach, found, use_corners, first, last)
+
+    def _start_side(self, start, low, high, corners, corner_ok, distance) -> tuple[np.ndarray, ...]:
+        """Per start: the shortest distance to each corner through the corner graph, the
+        first corner on that way, and the start's own clearance from each table."""
+        clear_start = self._own_clearance(start, low, high)  # (m, k)
+        to_corner = np.linalg.norm(corners - start[:, None], axis=-1)  # (m, c)
+        to_corner[~corner_ok | self._blocked(start[:, None], corners, clear_start[:, None], low[:, None], high[:, None])] = np.inf
+        to_last = to_corner[:, :, None] + distance  # (m, first corner, last corner)
+        return to_last.min(axis=1), to_last.argmin(axis=1), clear_start
+
+    def _goal_side(self, goal, tables, low, high, corners, corner_ok) -> tuple[np.ndarray, ...]:
+        """Per goal and approach distance: the approach point, whether it is usable (in the
+        room, clear of the tables, its straight approach clear), its own clearance, and the
+        distance to it from each corner that sees it."""
+        g = goal[:, :2]
+        heading = np.stack((np.cos(goal[:, 2]), np.sin(goal[:, 2])), axis=-1)
+        approach = np.asarray(self.approach_m)
+        points = g[:, None] - approach[None, :, None] * heading[:, None]  # (m, j, 2)
+        clear_goal = self._own_clearance(g, low, high)  # (m, k)
+        clear_point = self._own_clearance(points, low[:, None], high[:, None])  # (m, j, k)
+        goal_ok = self.layouts_ok(tables) & self.in_room(g) & ~self.touches_table(g[:, None], tables)[:, 0]
+        ok = goal_ok[:, None] & self.in_room(points) & ~self.touches_table(points, tables)
+        ok &= (approach[None, :] == 0.0) | ~self._blocked(
+            points, g[:, None], np.minimum(clear_point, clear_goal[:, None]), low[:, None], high[:, None]
+        )
+        from_corner = np.linalg.norm(points[:, :, None] - corners[:, None], axis=-1)  # (m, j, c)
+        blocked = self._blocked(points[:, :, None], corners[:, None], clear_point[:, :, None],
+                                low[:, None, None], high[:, None, None])
+        from_corner[blocked | ~corner_ok[:, None, :]] = np.inf
+        return points, ok, clear_point, from_corner
 
     # -- parts -----------------------------------------------------------------------------
     def _boxes(self, tables: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -236,6 +255,25 @@ class PathPlanner:
         grow = clearance[..., None]
         return np.any(segment_hits_box(a[..., None, :], b[..., None, :], low - grow, high + grow), axis=-1)
 
+    def _corner_graphs(self, tables: np.ndarray) -> tuple[np.ndarray, ...]:
+        """``_corner_graph`` of each row's layout, computed once per distinct layout."""
+        flat = tables.reshape(len(tables), -1)
+        if np.all(flat == flat[0]):  # the optimiser's candidates share their episode's layout
+            graphs = self._layout_graph(flat[0].tobytes())
+            return tuple(np.broadcast_to(part, (len(flat),) + part.shape[1:]) for part in graphs)
+        layouts, which = np.unique(flat, axis=0, return_inverse=True)
+        graphs = self._corner_graph(layouts.reshape(len(layouts), -1, 2))
+        return tuple(part[which.reshape(-1)] for part in graphs)
+
+    @functools.lru_cache(maxsize=64)
+    def _layout_graph(self, layout: bytes) -> tuple[np.ndarray, ...]:
+        """``_corner_graph`` of one layout (its centres' float64 bytes), kept for the next call:
+        an optimisation asks about one layout thousands of times."""
+        graphs = self._corner_graph(np.frombuffer(layout, dtype=float).reshape(1, -1, 2))
+        for part in graphs:
+            part.flags.writeable = False
+        return graphs
+
     def _corner_graph(self, layouts: np.ndarray) -> tuple[np.ndarray, ...]:
         """For ``(u, k, 2)`` layouts: grown-table corners ``(u, 4k, 2)``, which are usable,
         all-pairs shortest distances between them and the next corner on each shortest path."""
@@ -248,7 +286,7 @@ class PathPlanner:
         ok &= self.layouts_ok(layouts)[:, None]
         c = 4 * k
         distance = np.linalg.norm(corners[:, :, None] - corners[:, None], axis=-1)
-        wide = np.full((u, c, c, k), self.clearance_m)
+        wide = np.full((1, 1, 1, k), self.clearance_m)
         blocked = self._blocked(corners[:, :, None], corners[:, None], wide, low[:, None, None], high[:, None, None])
         distance[blocked | ~ok[:, :, None] | ~ok[:, None, :]] = np.inf
         distance[:, np.arange(c), np.arange(c)] = np.where(ok, 0.0, np.inf)
@@ -270,20 +308,24 @@ class PathPlanner:
             sequence.append(np.where(here == last, last, nxt[rows, here, last]))
         sequence = np.stack(sequence, axis=1)  # (n, c), ends by repeating `last`
         n_corners = np.where(use_corners, 1 + np.argmax(sequence == last[:, None], axis=1), 0)
-        candidates = np.concatenate(
-            (start[:, None], corners[rows[:, None], sequence], point[:, None], goal[:, None]), axis=1
-        )
-        keep = np.zeros(candidates.shape[:2], dtype=bool)
-        keep[:, 0] = True
-        keep[:, 1 : 1 + c] = np.arange(c)[None, :] < n_corners[:, None]
-        keep[:, 1 + c] = found & (approach > 0.0)
-        keep[:, -1] = True
-        order = np.argsort(~keep, axis=1, kind="stable")
-        vertices = candidates[rows[:, None], order]
-        counts = keep.sum(axis=1)
-        tail = np.arange(vertices.shape[1])[None, :] >= counts[:, None]
-        vertices = np.where(tail[..., None], goal[:, None], vertices)
+        vertices = np.repeat(goal[:, None], c + 3, axis=1)
+        vertices[:, 0] = start
+        on_path = (np.arange(c)[None, :] < n_corners[:, None])[..., None]
+        vertices[:, 1 : 1 + c] = np.where(on_path, corners[rows[:, None], sequence], goal[:, None])
+        has_approach = found & (approach > 0.0)
+        vertices[rows[has_approach], 1 + n_corners[has_approach]] = point[has_approach]
+        counts = 2 + n_corners + has_approach
         return Paths(vertices, counts, found, np.where(found, approach, 0.0))
+
+
+def _distinct(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """One representative row index per distinct row, and each row's representative's position."""
+    if np.all(rows == rows[0]):
+        return np.zeros(1, dtype=int), np.zeros(len(rows), dtype=int)
+    rows = np.ascontiguousarray(rows) + 0.0  # one void scalar per row (and -0.0 == 0.0)
+    keys = rows.view(np.dtype((np.void, rows.dtype.itemsize * rows.shape[1]))).ravel()
+    _, first, inverse = np.unique(keys, return_index=True, return_inverse=True)
+    return first, inverse.reshape(-1)
 
 
 def _box_gap(a: np.ndarray, b: np.ndarray, half: np.ndarray) -> np.ndarray:
@@ -291,7 +333,3 @@ def _box_gap(a: np.ndarray, b: np.ndarray, half: np.ndarray) -> np.ndarray:
     gap = np.maximum(np.abs(np.asarray(a) - np.asarray(b)) - 2.0 * half, 0.0)
     return np.hypot(gap[..., 0], gap[..., 1])
 
-
-def heading_to(a: Sequence[float], b: Sequence[float]) -> float:
-    """Heading (rad) of the direction from point ``a`` to point ``b``."""
-    return math.atan2(b[1] - a[1], b[0] - a[0])

@@ -1,5 +1,6 @@
 """The kitchen plans executed in simulation with the configured B21: every cup of the
-two-cup plan ends upright on its delivery spot."""
+two-cup plan ends upright on its delivery spot, also where table a stands right behind table b
+(every drive between them goes around b)."""
 
 from __future__ import annotations
 
@@ -22,7 +23,7 @@ KITCHEN = REPO / "pddl" / "kitchen"
 def b21():
     cfg = compose_config(["robot=b21"]).robot
     world = instantiate(cfg.world, _convert_="all")
-    skills = {name: instantiate(cfg.actions[name].skill, _convert_="all") for name in ("goto_pose", "pick_up", "put_down")}
+    skills = {name: instantiate(cfg.actions[name].skill, _convert_="all") for name in ("navigate", "pick_up", "put_down")}
     yield world, skills
     world.close()
 
@@ -33,10 +34,20 @@ def _stand(belief: dict, table: str, items: list[str]) -> dict[str, float]:
     return {"x": x, "y": belief[f"{table}.y"] - 0.75, "phi": 0.5 * math.pi}
 
 
-def test_two_cup_plan_delivers_both_cups(b21):
+def _shifted(belief: dict, table: str, items: list[str], x: float, y: float) -> dict:
+    """The belief with ``table`` and the items on it moved to put the table at (x, y)."""
+    dx, dy = x - belief[f"{table}.x"], y - belief[f"{table}.y"]
+    moved = {f"{n}.{a}": belief[f"{n}.{a}"] + d for n in [table, *items] for a, d in (("x", dx), ("y", dy))}
+    return {**belief, **moved}
+
+
+EXAMPLE = {k: float(v) for k, v in yaml.safe_load((REPO / "scenarios" / "kitchen_two_cups.yaml").read_text())["example_belief"].items()}
+BEHIND = _shifted(_shifted(EXAMPLE, "table_a", ["cup1", "cup2"], 0.0, 1.9), "table_b", ["spot_b1", "spot_b2"], 0.2, -0.35)
+
+
+@pytest.mark.parametrize("belief", [EXAMPLE, BEHIND], ids=["side_by_side", "a_behind_b"])
+def test_two_cup_plan_delivers_both_cups(b21, belief):
     world, skills = b21
-    scenario = yaml.safe_load((REPO / "scenarios" / "kitchen_two_cups.yaml").read_text())
-    belief = {k: float(v) for k, v in scenario["example_belief"].items()}
     planned = plan_problem(KITCHEN / "domain.pddl", KITCHEN / "two_cups.pddl")
     parameters = {name: tuple(skill.parameter_names) for name, skill in skills.items()}
     plan = instantiate_plan(planned, load_bindings(KITCHEN / "bindings.yaml"), belief, parameters)
@@ -47,7 +58,7 @@ def test_two_cup_plan_delivers_both_cups(b21):
     outcome = execute_plan(world, skills, plan, zero, "baseline", None, np.random.default_rng(3),
                            np.random.default_rng(4), baseline=values, belief=belief)
 
-    assert [s.skill for s in outcome.steps] == ["goto_pose", "pick_up", "goto_pose", "put_down"] * 2
+    assert [s.skill for s in outcome.steps] == ["navigate", "pick_up", "navigate", "put_down"] * 2
     assert outcome.success, [(s.skill, s.failure) for s in outcome.steps]
     assert world.held_cup is None
     for cup, spot in (("cup1", "spot_b1"), ("cup2", "spot_b2")):

@@ -13,7 +13,8 @@ PDDL = REPO / "pddl"
 POSE = ["x", "y", "phi", "v", "x_g", "y_g", "phi_g", "v_g"]
 SOCCER_SKILLS = {"approach_ball": POSE, "dribble_ball": POSE}
 ARM = ["x", "y", "phi", "obj_x", "obj_y", "obj_z"]
-KITCHEN_SKILLS = {"goto_pose": POSE, "pick_up": ARM, "put_down": ARM}
+TABLES = ["table_a_x", "table_a_y", "table_b_x", "table_b_y"]
+KITCHEN_SKILLS = {"navigate": POSE[:7] + TABLES, "pick_up": ARM, "put_down": ARM}
 SOCCER_BELIEF = {
     "robot.x": 0.0, "robot.y": 1.0, "robot.phi": 0.0, "robot.v": 0.0,
     "ball.x": 3.0, "ball.y": 1.0,

@@ -6,16 +6,19 @@ import math
 
 import numpy as np
 import pytest
+import yaml
 
 from hri_pipeline.planning import (
+    BindingSpecError,
     FreeParameter,
     InstantiatedPlan,
+    MissingBeliefFieldError,
     StepParameter,
     instantiate,
     normalise_name,
 )
 
-from .conftest import KITCHEN_BELIEF, KITCHEN_SKILLS, SOCCER_BELIEF, SOCCER_SKILLS
+from .conftest import KITCHEN_BELIEF, KITCHEN_SKILLS, PDDL, SOCCER_BELIEF, SOCCER_SKILLS
 
 
 @pytest.fixture(scope="module")
@@ -78,10 +81,12 @@ def test_kitchen_free_base_poses(kitchen_plan, kitchen_bindings):
     assert (free["base_a.x"].low, free["base_a.x"].high) == pytest.approx((1.2, 2.8))  # table_a.x -+ 0.8
     assert (free["base_b.y"].low, free["base_b.y"].high) == pytest.approx((1.9, 2.4))  # table_b.y - 1.1 .. -0.6
     assert [s.skill for s in plan.steps] == [
-        {"gotopose": "goto_pose", "pickup": "pick_up", "putdown": "put_down"}[a] for a in kitchen_plan.actions
+        {"gotopose": "navigate", "pickup": "pick_up", "putdown": "put_down"}[a] for a in kitchen_plan.actions
     ]
     go, pick, go_b, put = plan.steps[:4]
-    assert go.bound == {"x": 0, "y": 0, "phi": 0, "v": 0, "v_g": 0}  # stops at the table
+    tables = {"table_a_x": 2.0, "table_a_y": 1.0, "table_b_x": -1.0, "table_b_y": 3.0}  # the drive's context
+    assert go.bound == {"x": 0, "y": 0, "phi": 0, "v": 0, **tables}
+    assert go_b.bound == {"v": 0, **tables}  # near stops the base at a table
     assert go.free == {"x_g": "base_a.x", "y_g": "base_a.y", "phi_g": "base_a.phi"}
     assert pick.free == {"x": "base_a.x", "y": "base_a.y", "phi": "base_a.phi"}
     cup = pick.args[0]  # pyperplan's tie-breaking (hash seed) decides which cup goes first
@@ -92,6 +97,18 @@ def test_kitchen_free_base_poses(kitchen_plan, kitchen_bindings):
     x = np.array([(f.low + f.high) / 2 for f in plan.free_parameters])
     params = plan.parameters_for(x)
     assert params[1]["x"] == params[0]["x_g"] == pytest.approx(2.0)
+
+
+@pytest.mark.parametrize("context,error,message", [
+    ({"x": "robot.x"}, BindingSpecError, r"'x' fed by both \?from.x and context robot.x"),
+    ({"wheel_m": "robot.x"}, BindingSpecError, r"feeds \['wheel_m'\], which skill navigate does not have"),
+    ({"table_a_x": "lamp.x"}, MissingBeliefFieldError, "lamp.x"),
+])
+def test_bad_context_is_named(kitchen_plan, context, error, message):
+    spec = yaml.safe_load((PDDL / "kitchen" / "bindings.yaml").read_text())
+    spec["actions"]["gotopose"]["context"] = context
+    with pytest.raises(error, match=message):
+        instantiate(kitchen_plan, spec, KITCHEN_BELIEF, KITCHEN_SKILLS)
 
 
 def test_name_normalisation():

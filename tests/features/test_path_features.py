@@ -1,0 +1,55 @@
+"""Path features: the duration model sees the detour a table in the way forces."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from hri_pipeline.features import PathFeatures
+from hri_pipeline.navigation import PathPlanner
+
+UP = 0.5 * math.pi
+
+
+def columns(rows):
+    names = ("x", "y", "phi", "v", "x_g", "y_g", "phi_g", "table_a_x", "table_a_y", "table_b_x", "table_b_y")
+    return {name: np.array([r[i] for r in rows], dtype=float) for i, name in enumerate(names)}
+
+
+@pytest.fixture(scope="module")
+def features():
+    return PathFeatures(PathPlanner(body_radius_m=0.09))
+
+
+def test_detour_and_turns_of_a_blocked_drive(features):
+    rows = [
+        (-2.0, 0.7, UP, 0.0, 2.0, 0.7, UP, -2.0, 1.5, 2.0, 1.5),  # side by side: nothing in the way
+        (0.0, -1.8, UP, 0.0, 0.0, 0.6, UP, 0.0, 1.5, 0.0, -1.0),  # table b between the stand poses
+    ]
+    X = features.transform(columns(rows))
+    f = {name: X[:, j] for j, name in enumerate(features.names)}
+    assert f["path_found"].tolist() == [1.0, 1.0]
+    assert f["straight_m"] == pytest.approx([4.0, 2.4])
+    assert f["path_length"][0] == pytest.approx(math.hypot(4.0, 0.6) + 0.6)  # via the approach point
+    assert f["path_length"][1] > f["straight_m"][1] + 2.0  # around table b
+    assert f["n_corners"].tolist() == [1.0, 3.0]  # the approach point; two of b's corners and it
+    assert f["corner_turn"][1] > f["corner_turn"][0]
+    assert f["start_turn"][1] == pytest.approx(math.pi / 2 + math.atan2(0.15, 1.2), abs=1e-6)  # left, to b's corner
+    assert f["end_turn"] == pytest.approx([0.0, 0.0], abs=1e-9)  # the approach runs along the goal heading
+    assert f["approach_m"] == pytest.approx([0.6, 0.6])
+
+
+def test_unreachable_goal_is_flagged_with_finite_features(features):
+    X = features.transform(columns([(0.0, -2.0, 0.0, 0.0, 3.9, 0.7, UP, -2.0, 1.5, 2.0, 1.5)]))
+    assert X[0, features.names.index("path_found")] == 0.0
+    assert np.isfinite(X).all()
+    assert X[0, features.names.index("path_length")] == pytest.approx(math.hypot(3.9, 2.7))
+
+
+def test_missing_parameters_are_named(features):
+    cols = columns([(0.0, -2.0, 0.0, 0.0, 1.0, 0.7, UP, -2.0, 1.5, 2.0, 1.5)])
+    del cols["table_b_y"]
+    with pytest.raises(KeyError, match=r"feature space 'path' needs parameters \['table_b_y'\]"):
+        features.transform(cols)
