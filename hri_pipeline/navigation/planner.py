@@ -26,7 +26,7 @@ from typing import Sequence
 
 import numpy as np
 
-from hri_pipeline.navigation.geometry import inside_box, point_box_distance, segment_hits_box
+from hri_pipeline.navigation.geometry import inside_box, point_box_distance, point_box_gap, segment_hits_box
 
 _SLACK_M = 0.02
 """How much closer than its own distance a segment from a start or goal near a table may come."""
@@ -246,8 +246,10 @@ class PathPlanner:
 
     def _own_clearance(self, points: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
         """Per table, the clearance segments from ``points`` keep: ``clearance_m``, or less for
-        a point that is itself closer (minus a slack, so that its own segments may leave)."""
-        d = point_box_distance(points[..., None, :], low, high)
+        a point that is itself closer (minus a slack, so that its own segments may leave). The
+        tables are grown as boxes, so closer is measured as they grow (Chebyshev distance: a
+        point diagonally off a table's corner is closer to its grown box than to the table)."""
+        d = point_box_gap(points[..., None, :], low, high)
         return np.clip(d - _SLACK_M, 0.0, self.clearance_m)
 
     def _blocked(self, a: np.ndarray, b: np.ndarray, clearance: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:

@@ -77,6 +77,13 @@ def test_goal_outside_the_room_or_at_a_table_has_no_path(goal):
     assert len(paths.path(0)) == 2  # the straight segment, for the features
 
 
+def test_start_diagonally_off_a_table_corner_leaves_it():
+    tables = [(-2.45, 1.06), (1.52, 1.35)]  # 0.13 m right of and 0.24 m in front of table a's corner
+    paths = plan((-1.57, 0.32), (0.72, 0.75, 0.66), tables)
+    assert paths.found[0]
+    assert segment_clearance(*paths.path(0)[:2], tables) >= 0.2
+
+
 def test_start_inside_a_table_is_planned_from_its_edge():
     tables = [(0.0, 1.5), (0.0, -1.0)]
     paths = plan((0.0, -1.45), (0.0, 0.6, UP), tables)  # 5 cm inside table b's front edge
