@@ -13,11 +13,13 @@ skill:
   _target_: hri_pipeline.skills.navigate.Navigate
   planner: ???          # the robot's path planner (robot.navigation), as the features'
   goto_pose: ???        # the docking controller: goto_pose with the robot's limits
-  lookahead_m: 0.5
-  turn_in_place_rad: 0.8
-  resume_rad: 0.2
-  corner_cut_m: 0.15
-  handover_m: 0.45
+  pursuit:              # following the path (hri_pipeline/skills/path_following.py)
+    _target_: hri_pipeline.skills.path_following.PursuitSettings
+    lookahead_m: 0.5          # pursue the point this far ahead along the path
+    turn_in_place_rad: 0.8    # stop and turn in place where the path turns away more ...
+    resume_rad: 0.2           # ... until facing it within this
+    corner_cut_m: 0.15        # corners are taken no faster than cutting them by this
+    handover_m: 0.45          # goto_pose's controller docks over the path's last metres
   timeout_s: 40.0
 n_train: 2200           # paper Table I (B21 goToPose): 2200 episodes
 sampler:                # random layouts of two tables anywhere in the room (the planner rejects

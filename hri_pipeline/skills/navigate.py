@@ -23,7 +23,7 @@ from hri_pipeline.navigation import PathPlanner
 from hri_pipeline.sim.kitchen import KitchenWorld
 from hri_pipeline.skills.base import FAILURE_COLLISION, FAILURE_UNREACHABLE, Outcome, check_params
 from hri_pipeline.skills.goto_pose import GotoPose, run_pose_episode
-from hri_pipeline.skills.path_following import PathFollower
+from hri_pipeline.skills.path_following import PathFollower, PursuitSettings
 
 TABLES = ("table_a", "table_b")
 TABLE_PARAMETERS = tuple(f"{table}_{axis}" for table in TABLES for axis in ("x", "y"))
@@ -40,19 +40,12 @@ class Navigate:
         self,
         planner: PathPlanner,
         goto_pose: GotoPose,
-        lookahead_m: float = 0.5,
-        k_heading: float = 3.0,
-        turn_in_place_rad: float = 0.8,
-        resume_rad: float = 0.2,
-        corner_cut_m: float = 0.15,
-        handover_m: float = 0.45,
+        pursuit: PursuitSettings = PursuitSettings(),
         timeout_s: float = 40.0,
     ) -> None:
         self.planner = planner
         self.timeout_s = float(timeout_s)
-        self.follower = PathFollower(
-            goto_pose.controller, lookahead_m, k_heading, turn_in_place_rad, resume_rad, corner_cut_m, handover_m
-        )
+        self.follower = PathFollower(goto_pose.controller, pursuit)
 
     @staticmethod
     def tables(params: Mapping[str, float]) -> np.ndarray:

@@ -21,37 +21,38 @@ turn in place, ends exactly as a goto_pose to that goal ends.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from hri_pipeline.skills.pose_control import PolarPoseController, State, wrap
 
 
+@dataclass(frozen=True)
+class PursuitSettings:
+    """How the base follows a path (see the module docstring)."""
+
+    lookahead_m: float = 0.5
+    k_heading: float = 3.0
+    turn_in_place_rad: float = 0.8
+    resume_rad: float = 0.2
+    corner_cut_m: float = 0.15
+    handover_m: float = 0.45
+
+    def __post_init__(self) -> None:
+        if not 0.0 < self.resume_rad < self.turn_in_place_rad:
+            raise ValueError(f"need 0 < resume_rad < turn_in_place_rad, got {self.resume_rad}, {self.turn_in_place_rad}")
+        if min(self.lookahead_m, self.k_heading, self.corner_cut_m, self.handover_m) <= 0:
+            raise ValueError("lookahead_m, k_heading, corner_cut_m and handover_m must be positive")
+
+
 class PathFollower:
     """Follows the path given to ``follow`` to its last vertex, then docks into the goal pose."""
 
-    def __init__(
-        self,
-        docking: PolarPoseController,
-        lookahead_m: float = 0.5,
-        k_heading: float = 3.0,
-        turn_in_place_rad: float = 0.8,
-        resume_rad: float = 0.2,
-        corner_cut_m: float = 0.15,
-        handover_m: float = 0.45,
-    ) -> None:
-        if not 0.0 < resume_rad < turn_in_place_rad:
-            raise ValueError(f"need 0 < resume_rad < turn_in_place_rad, got {resume_rad}, {turn_in_place_rad}")
-        if min(lookahead_m, k_heading, corner_cut_m, handover_m) <= 0:
-            raise ValueError("lookahead_m, k_heading, corner_cut_m and handover_m must be positive")
+    def __init__(self, docking: PolarPoseController, settings: PursuitSettings = PursuitSettings()) -> None:
         self.docking = docking
         self.limits = docking.limits
-        self.lookahead_m = float(lookahead_m)
-        self.k_heading = float(k_heading)
-        self.turn_in_place_rad = float(turn_in_place_rad)
-        self.resume_rad = float(resume_rad)
-        self.corner_cut_m = float(corner_cut_m)
-        self.handover_m = float(handover_m)
+        self.settings = settings
         self.follow(np.zeros((2, 2)))
 
     def follow(self, vertices: np.ndarray) -> None:
@@ -73,7 +74,7 @@ class PathFollower:
         """Fastest speed (m/s) at which a corner turning by ``turn_rad`` is cut by at most
         ``corner_cut_m`` when rounded at the turn rate limit."""
         excess = 1.0 / max(math.cos(0.5 * min(abs(turn_rad), math.pi)), 1e-9) - 1.0
-        radius = self.corner_cut_m / excess if excess > 1e-9 else math.inf
+        radius = self.settings.corner_cut_m / excess if excess > 1e-9 else math.inf
         return min(self.limits.v_max_mps, self.limits.omega_max_radps * radius)
 
     def reset(self, v_mps: float = 0.0) -> None:
@@ -89,17 +90,18 @@ class PathFollower:
         """(v, omega) for the next control tick."""
         s = self._progress(state)
         remaining = self._cumulative[-1] - s
-        if self._docking or remaining <= self.handover_m:
+        settings = self.settings
+        if self._docking or remaining <= settings.handover_m:
             if not self._docking:
                 self.docking.reset(self._v_cmd)
                 self._docking = True
             return self.docking.command(state, goal, dt_s)
-        carrot = self._point_at(s + self.lookahead_m)
+        carrot = self._point_at(s + settings.lookahead_m)
         alpha = wrap(math.atan2(carrot[1] - state[1], carrot[0] - state[0]) - state[2])
-        if self._turning or abs(alpha) > self.turn_in_place_rad:
-            self._turning = abs(alpha) > self.resume_rad
+        if self._turning or abs(alpha) > settings.turn_in_place_rad:
+            self._turning = abs(alpha) > settings.resume_rad
         v = 0.0 if self._turning else self._allowed_speed(s, remaining) * max(0.0, math.cos(alpha))
-        return self._ramp(v, self.k_heading * alpha, dt_s)
+        return self._ramp(v, settings.k_heading * alpha, dt_s)
 
     # -- parts -----------------------------------------------------------------------------
     def _progress(self, state: State) -> float:
