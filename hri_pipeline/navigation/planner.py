@@ -156,7 +156,7 @@ class PathPlanner:
         low, high = self._boxes(tables)
         start = self._clear_of_tables(start, low, high)
         g = goal[:, :2]
-        corners, corner_ok, distance, nxt = self._corner_graphs(tables)
+        corners, corner_ok, distance, walks = self._corner_graphs(tables)
         flat = tables.reshape(n, -1)
         # the start's and the goal's side of the graph, once per distinct start and goal (an
         # optimiser's candidates share the start, a failure check's margins move only it)
@@ -164,26 +164,29 @@ class PathPlanner:
         reach, first_for, clear_start = self._start_side(
             start[s_rows], low[s_rows], high[s_rows], corners[s_rows], corner_ok[s_rows], distance[s_rows]
         )
-        g_rows, g_of = _distinct(np.concatenate((goal, flat), axis=1))
-        points, point_ok, clear_point, from_corner = self._goal_side(
-            goal[g_rows], tables[g_rows], low[g_rows], high[g_rows], corners[g_rows], corner_ok[g_rows]
-        )
-        points, point_ok, clear_point, from_corner = points[g_of], point_ok[g_of], clear_point[g_of], from_corner[g_of]
-        via = reach[s_of][:, None, :] + from_corner  # (n, approach, last corner)
-        best_via = via.min(axis=2)
-        direct = np.linalg.norm(points - start[:, None], axis=-1)  # (n, approach)
-        blocked = self._blocked(start[:, None], points, np.minimum(clear_start[s_of][:, None], clear_point),
-                                low[:, None], high[:, None])
-        direct[blocked] = np.inf
-        found_j = point_ok & np.isfinite(np.minimum(direct, best_via))
-        chosen = np.argmax(found_j, axis=1)  # the longest approach that works (0 when none does)
-        rows = np.arange(n)
-        found = found_j[rows, chosen]
-        use_corners = found & (best_via[rows, chosen] < direct[rows, chosen])
-        last = via[rows, chosen].argmin(axis=1)
+        found, use_corners = np.zeros(n, dtype=bool), np.zeros(n, dtype=bool)
+        approach, point, last = np.zeros(n), g.copy(), np.zeros(n, dtype=int)
+        todo = np.arange(n)
+        for d in self.approach_m:  # the longest approach that works, row by row
+            g_rows, g_of = _distinct(np.concatenate((goal[todo], flat[todo]), axis=1))
+            g_rows = todo[g_rows]
+            p, p_ok, clear_p, from_corner = (part[g_of] for part in self._goal_side(
+                d, goal[g_rows], tables[g_rows], low[g_rows], high[g_rows], corners[g_rows], corner_ok[g_rows]
+            ))
+            via = reach[s_of[todo]] + from_corner  # (m, last corner)
+            direct = np.linalg.norm(p - start[todo], axis=-1)
+            direct[self._blocked(start[todo], p, np.minimum(clear_start[s_of[todo]], clear_p), low[todo], high[todo])] = np.inf
+            best_via = via.min(axis=1)
+            hit = p_ok & np.isfinite(np.minimum(direct, best_via))
+            rows = todo[hit]
+            found[rows], approach[rows], point[rows] = True, d, p[hit]
+            use_corners[rows] = best_via[hit] < direct[hit]
+            last[rows] = via[hit].argmin(axis=1)
+            todo = todo[~hit]
+            if not len(todo):
+                break
         first = first_for[s_of, last]
-        approach = np.asarray(self.approach_m)[chosen]
-        return self._assemble(start, g, corners, nxt, points[rows, chosen], approach, found, use_corners, first, last)
+        return self._assemble(start, g, corners, walks, point, approach, found, use_corners, first, last)
 
     def _start_side(self, start, low, high, corners, corner_ok, distance) -> tuple[np.ndarray, ...]:
         """Per start: the shortest distance to each corner through the corner graph, the
@@ -194,26 +197,20 @@ class PathPlanner:
         to_last = to_corner[:, :, None] + distance  # (m, first corner, last corner)
         return to_last.min(axis=1), to_last.argmin(axis=1), clear_start
 
-    def _goal_side(self, goal, tables, low, high, corners, corner_ok) -> tuple[np.ndarray, ...]:
-        """Per goal and approach distance: the approach point, whether it is usable (in the
-        room, clear of the tables, its straight approach clear), its own clearance, and the
-        distance to it from each corner that sees it."""
+    def _goal_side(self, d: float, goal, tables, low, high, corners, corner_ok) -> tuple[np.ndarray, ...]:
+        """Per goal, for the approach distance ``d``: the approach point, whether it is usable
+        (the goal and it in the room and clear of the tables, the straight approach clear), its
+        own clearance, and the distance to it from each corner that sees it."""
         g = goal[:, :2]
-        heading = np.stack((np.cos(goal[:, 2]), np.sin(goal[:, 2])), axis=-1)
-        approach = np.asarray(self.approach_m)
-        points = g[:, None] - approach[None, :, None] * heading[:, None]  # (m, j, 2)
-        clear_goal = self._own_clearance(g, low, high)  # (m, k)
-        clear_point = self._own_clearance(points, low[:, None], high[:, None])  # (m, j, k)
-        goal_ok = self.layouts_ok(tables) & self.in_room(g) & ~self.touches_table(g[:, None], tables)[:, 0]
-        ok = goal_ok[:, None] & self.in_room(points) & ~self.touches_table(points, tables)
-        ok &= (approach[None, :] == 0.0) | ~self._blocked(
-            points, g[:, None], np.minimum(clear_point, clear_goal[:, None]), low[:, None], high[:, None]
-        )
-        from_corner = np.linalg.norm(points[:, :, None] - corners[:, None], axis=-1)  # (m, j, c)
-        blocked = self._blocked(points[:, :, None], corners[:, None], clear_point[:, :, None],
-                                low[:, None, None], high[:, None, None])
-        from_corner[blocked | ~corner_ok[:, None, :]] = np.inf
-        return points, ok, clear_point, from_corner
+        point = g - d * np.stack((np.cos(goal[:, 2]), np.sin(goal[:, 2])), axis=-1)
+        clear_point = self._own_clearance(point, low, high)  # (m, k)
+        ok = self.layouts_ok(tables) & self.in_room(g) & ~self.touches_table(g[:, None], tables)[:, 0]
+        if d > 0.0:
+            ok &= self.in_room(point) & ~self.touches_table(point[:, None], tables)[:, 0]
+            ok &= ~self._blocked(point, g, np.minimum(clear_point, self._own_clearance(g, low, high)), low, high)
+        from_corner = np.linalg.norm(corners - point[:, None], axis=-1)  # (m, c)
+        from_corner[~corner_ok | self._blocked(corners, point[:, None], clear_point[:, None], low[:, None], high[:, None])] = np.inf
+        return point, ok, clear_point, from_corner
 
     # -- parts -----------------------------------------------------------------------------
     def _boxes(self, tables: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -278,7 +275,8 @@ class PathPlanner:
 
     def _corner_graph(self, layouts: np.ndarray) -> tuple[np.ndarray, ...]:
         """For ``(u, k, 2)`` layouts: grown-table corners ``(u, 4k, 2)``, which are usable,
-        all-pairs shortest distances between them and the next corner on each shortest path."""
+        all-pairs shortest distances between them, and each shortest path's corners
+        ``(u, first, last, 4k)`` (from ``first``, then repeating ``last`` once it is reached)."""
         u, k = layouts.shape[:2]
         half = np.asarray(self.table_size_m) / 2.0
         corners = (layouts[:, :, None, :] + _CORNER_SIGNS * (half + self.corner_margin_m)).reshape(u, 4 * k, 2)
@@ -298,17 +296,18 @@ class PathPlanner:
             better = through < distance
             distance = np.where(better, through, distance)
             nxt = np.where(better, nxt[:, :, via, None], nxt)
-        return corners, ok, distance, nxt
+        layout, first, last = np.indices((u, c, c))
+        walk = [first]
+        for _ in range(c - 1):
+            here = walk[-1]
+            walk.append(np.where(here == last, last, nxt[layout, here, last]))
+        return corners, ok, distance, np.stack(walk, axis=-1)
 
-    def _assemble(self, start, goal, corners, nxt, point, approach, found, use_corners, first, last) -> Paths:
+    def _assemble(self, start, goal, corners, walks, point, approach, found, use_corners, first, last) -> Paths:
         """Vertices start, [corners first ... last], [approach point], goal, padded with the goal."""
         n, c = corners.shape[:2]
         rows = np.arange(n)
-        sequence = [first]
-        for _ in range(c - 1):
-            here = sequence[-1]
-            sequence.append(np.where(here == last, last, nxt[rows, here, last]))
-        sequence = np.stack(sequence, axis=1)  # (n, c), ends by repeating `last`
+        sequence = walks[rows, first, last]  # (n, c), ends by repeating `last`
         n_corners = np.where(use_corners, 1 + np.argmax(sequence == last[:, None], axis=1), 0)
         vertices = np.repeat(goal[:, None], c + 3, axis=1)
         vertices[:, 0] = start
