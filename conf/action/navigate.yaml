@@ -19,7 +19,8 @@ skill:
     turn_in_place_rad: 0.8    # stop and turn in place where the path turns away more ...
     resume_rad: 0.2           # ... until facing it within this
     corner_cut_m: 0.15        # corners are taken no faster than cutting them by this
-    handover_m: 0.45          # goto_pose's controller docks over the path's last metres
+    handover_m: 0.45          # goto_pose's controller docks over the path's last metres when lined up on it
+    creep_mps: 0.1            # slowest driving speed short of the goal
   timeout_s: 40.0
 n_train: 2200           # paper Table I (B21 goToPose): 2200 episodes
 sampler:                # random layouts of two tables anywhere in the room (the planner rejects

@@ -6,16 +6,20 @@ of its own projection onto the path:
 
     omega = k_heading * alpha,   v = v_allowed * max(0, cos alpha)
 
-(alpha = bearing of that point seen from the heading). Where the path turns away by more than
-``turn_in_place_rad`` (the start at a table, a sharp corner) the base stops and turns in place
-until it is within ``resume_rad`` of it. ``v_allowed`` brakes for the end of the path and for
+(alpha = bearing of that point seen from the heading). The base first turns in place until it
+faces the path within ``resume_rad`` (it may stand at a table: driving off at an angle would
+sweep its arm column towards it), and again wherever the path turns away by more than
+``turn_in_place_rad`` (a sharp corner). ``v_allowed`` brakes for the end of the path and for
 every corner ahead: a corner turning by theta is taken at most at the speed whose arc, at the
 base's turn rate limit, cuts the corner by ``corner_cut_m`` (radius cut / (1 / cos(theta / 2) - 1)),
 so the path's clearance from furniture minus that cut is what the base keeps.
 
-The last ``handover_m`` of the path belong to goto_pose's controller (the ``docking``
-controller, with its tolerances): its final approach along the goal heading, or its pursuit and
-turn in place, ends exactly as a goto_pose to that goal ends.
+goto_pose's controller (``docking``, with its tolerances) ends the drive as a goto_pose to the
+goal ends: over the last ``handover_m`` once the base runs lined up along the path's last
+segment (its final approach along the goal heading), else once the base has reached the goal
+position, where it only turns in place into the goal heading. (Its other modes swing the base
+round on an arc, which close to a table's corner may touch it.) Until then the base creeps at
+``creep_mps`` at least, so it always reaches the goal.
 """
 
 from __future__ import annotations
@@ -38,12 +42,13 @@ class PursuitSettings:
     resume_rad: float = 0.2
     corner_cut_m: float = 0.15
     handover_m: float = 0.45
+    creep_mps: float = 0.1
 
     def __post_init__(self) -> None:
         if not 0.0 < self.resume_rad < self.turn_in_place_rad:
             raise ValueError(f"need 0 < resume_rad < turn_in_place_rad, got {self.resume_rad}, {self.turn_in_place_rad}")
-        if min(self.lookahead_m, self.k_heading, self.corner_cut_m, self.handover_m) <= 0:
-            raise ValueError("lookahead_m, k_heading, corner_cut_m and handover_m must be positive")
+        if min(self.lookahead_m, self.k_heading, self.corner_cut_m, self.handover_m, self.creep_mps) <= 0:
+            raise ValueError("lookahead_m, k_heading, corner_cut_m, handover_m and creep_mps must be positive")
 
 
 class PathFollower:
@@ -80,7 +85,7 @@ class PathFollower:
     def reset(self, v_mps: float = 0.0) -> None:
         self._v_cmd = float(v_mps)
         self._segment = 0
-        self._turning = False
+        self._turning = True  # a drive starts facing its path (within resume_rad)
         self._docking = False
 
     def reached(self, state: State, goal: State) -> bool:
@@ -91,7 +96,7 @@ class PathFollower:
         s = self._progress(state)
         remaining = self._cumulative[-1] - s
         settings = self.settings
-        if self._docking or remaining <= settings.handover_m:
+        if self._docking or self._dockable(state, goal, remaining):
             if not self._docking:
                 self.docking.reset(self._v_cmd)
                 self._docking = True
@@ -100,10 +105,22 @@ class PathFollower:
         alpha = wrap(math.atan2(carrot[1] - state[1], carrot[0] - state[0]) - state[2])
         if self._turning or abs(alpha) > settings.turn_in_place_rad:
             self._turning = abs(alpha) > settings.resume_rad
-        v = 0.0 if self._turning else self._allowed_speed(s, remaining) * max(0.0, math.cos(alpha))
+        v = 0.0 if self._turning else max(self._allowed_speed(s, remaining), settings.creep_mps) * max(0.0, math.cos(alpha))
         return self._ramp(v, settings.k_heading * alpha, dt_s)
 
     # -- parts -----------------------------------------------------------------------------
+    def _dockable(self, state: State, goal: State, remaining: float) -> bool:
+        """At the goal position, or lined up on the last segment within ``handover_m`` of its end."""
+        tolerance = self.docking.tolerance
+        if math.hypot(goal[0] - state[0], goal[1] - state[1]) <= tolerance.position_m:
+            return True
+        if self._segment < len(self._lengths) - 1 or remaining > self.settings.handover_m:
+            return False
+        a, b = self._points[-2], self._points[-1]
+        heading = math.atan2(b[1] - a[1], b[0] - a[0])
+        lateral = -(state[0] - b[0]) * math.sin(heading) + (state[1] - b[1]) * math.cos(heading)
+        return abs(lateral) <= tolerance.position_m and abs(wrap(state[2] - heading)) <= self.settings.resume_rad
+
     def _progress(self, state: State) -> float:
         """Arc length of the base's projection onto the path; it only moves forward, to the
         nearest of the current and the next two segments."""
@@ -126,9 +143,9 @@ class PathFollower:
 
     def _allowed_speed(self, s: float, remaining: float) -> float:
         """Braking for the path's end (as goto_pose brakes for its goal) and each corner ahead."""
-        lim, dock = self.limits, self.docking
-        a_brake = dock.brake_decel_fraction * lim.a_max_mps2
-        v = min(lim.v_max_mps, math.sqrt(2.0 * a_brake * max(0.0, remaining - dock.stop_margin_m)))
+        lim = self.limits
+        a_brake = self.docking.brake_decel_fraction * lim.a_max_mps2
+        v = min(lim.v_max_mps, math.sqrt(2.0 * a_brake * remaining))
         ahead = self._corner_s > s
         if np.any(ahead):
             v = min(v, float(np.min(np.sqrt(self._corner_v[ahead] ** 2 + 2.0 * a_brake * (self._corner_s[ahead] - s)))))

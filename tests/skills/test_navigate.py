@@ -61,6 +61,22 @@ def test_drive_around_the_table_in_the_way_succeeds_and_keeps_clear(b21):
     assert clearance(straight, B_TO_A, world.table_size_m) < 0.07
 
 
+def test_short_final_approach_next_to_a_table_corner_keeps_clear(b21):
+    """The goal 0.11 m from table a's front edge near its corner, the wall too close for the
+    long straight approach: the base drives to the goal position and turns there (goto_pose's
+    pursuit, an arc, used to clip the table's corner)."""
+    world, skill = b21
+    params = {"x": 0.968, "y": 1.708, "phi": 2.192, "v": 0.0, "x_g": -3.371, "y_g": -1.477, "phi_g": 0.684,
+              "table_a_x": -2.745, "table_a_y": -0.873, "table_b_x": 0.71, "table_b_y": 2.34}
+    path = skill.planner.plan(np.array([[params["x"], params["y"]]]), np.array([[params["x_g"], params["y_g"], params["phi_g"]]]),
+                              skill.tables(params)[None])
+    assert path.approach_m[0] == pytest.approx(0.3)
+    skill.reset_to(world, params)
+    outcome = skill.execute(world, params, np.random.default_rng(11), record_trajectory=True)
+    assert outcome.success, outcome.failure
+    assert clearance(outcome, params, world.table_size_m) >= 0.08
+
+
 def test_same_seed_same_drive_whatever_ran_before(b21):
     world, skill = b21
 
