@@ -67,7 +67,7 @@ class PathPlanner:
     clearance_m: float = 0.3
     corner_margin_m: float = 0.45
     approach_m: tuple[float, ...] = (0.6, 0.3, 0.0)
-    body_radius_m: float = 0.07
+    body_radius_m: float = 0.09
     room_length_m: float = 8.0
     room_width_m: float = 6.0
     wall_clearance_m: float = 0.3
