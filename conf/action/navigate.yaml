@@ -17,7 +17,7 @@ skill:
     _target_: hri_pipeline.skills.path_following.PursuitSettings
     lookahead_m: 0.5          # pursue the point this far ahead along the path
     turn_in_place_rad: 0.8    # stop and turn in place where the path turns away more ...
-    resume_rad: 0.2           # ... until facing it within this
+    resume_rad: 0.5           # ... until facing it within this (set on development drives, seeds 100-104)
     corner_cut_m: 0.15        # corners are taken no faster than cutting them by this
     handover_m: 0.45          # goto_pose's controller docks over the path's last metres when lined up on it
     creep_mps: 0.1            # slowest driving speed short of the goal

@@ -39,7 +39,7 @@ class PursuitSettings:
     lookahead_m: float = 0.5
     k_heading: float = 3.0
     turn_in_place_rad: float = 0.8
-    resume_rad: float = 0.2
+    resume_rad: float = 0.5
     corner_cut_m: float = 0.15
     handover_m: float = 0.45
     creep_mps: float = 0.1
