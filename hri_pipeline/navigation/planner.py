@@ -109,10 +109,11 @@ class PathPlanner:
             for j in range(i + 1, len(tables)):
                 gap = float(_box_gap(tables[i], tables[j], half))
                 if gap < self.min_table_gap_m:
+                    how = "overlap" if gap == 0.0 else f"are {gap:.2f} m apart"
                     problems.append(
                         f"{names[i]} at ({tables[i][0]:.2f}, {tables[i][1]:.2f}) and {names[j]} at "
-                        f"({tables[j][0]:.2f}, {tables[j][1]:.2f}) are {gap:.2f} m apart; navigation "
-                        f"needs at least {self.min_table_gap_m:g} m between tables"
+                        f"({tables[j][0]:.2f}, {tables[j][1]:.2f}) {how}; navigation needs at least "
+                        f"{self.min_table_gap_m:g} m between tables"
                     )
         return problems
 

@@ -92,7 +92,7 @@ def test_start_inside_a_table_is_planned_from_its_edge():
 
 
 @pytest.mark.parametrize("tables,message", [
-    ([(0.0, 0.0), (0.5, 0.2)], "table_a at (0.00, 0.00) and table_b at (0.50, 0.20) are 0.00 m apart"),
+    ([(0.0, 0.0), (0.5, 0.2)], "table_a at (0.00, 0.00) and table_b at (0.50, 0.20) overlap; navigation needs at least 1 m"),
     ([(0.0, 0.0), (2.0, 0.0)], "are 0.50 m apart; navigation needs at least 1 m"),
     ([(3.5, 0.0), (-2.0, 0.0)], "table_a at (3.50, 0.00) does not fit in the 8 x 6 m room"),
     ([(math.nan, 0.0), (-2.0, 0.0)], "table_a has no finite position"),

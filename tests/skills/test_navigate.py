@@ -113,5 +113,5 @@ def test_bad_layout_is_a_clear_error(b21):
     params = {**B_TO_A, "table_b_y": 0.8}  # table b overlaps table a
     skill.reset_to(world, params)
     assert not skill.start_is_valid(world)
-    with pytest.raises(LayoutError, match="table_a at .* and table_b at .* are 0.00 m apart"):
+    with pytest.raises(LayoutError, match="table_a at .* and table_b at .* overlap"):
         skill.execute(world, params, np.random.default_rng(0))
