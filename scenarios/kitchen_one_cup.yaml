@@ -1,8 +1,9 @@
 # Kitchen scenario 1 (paper Sec. IV-A, Table III): the B21 brings a cup from one table to another.
-# Plan: goto_pose -> pick_up -> goto_pose -> put_down. Free: where the base stands at each
+# Plan: navigate -> pick_up -> navigate -> put_down. Free: where the base stands at each
 # table and its heading (pddl/kitchen/bindings.yaml). Greedy: each step optimised alone (its
 # stand pose still accepted by every later arm step there); refined: the whole remaining chain.
-# Stand poses the arm skills' failure models reject are INVALID; the rest pay for their risk.
+# The drives go around the tables (navigate). Stand poses the arm skills' or the drive's
+# failure models reject are INVALID; the rest pay for their risk.
 name: kitchen_one_cup
 kind: execution
 robots: [b21]
@@ -58,6 +59,9 @@ checks:                        # each arm skill's own failure model (unreachable
   put_down:
     <<: *arm_check
     model: put_down
+  navigate:                    # the drive's own failure model (no path, touched a table, timed out)
+    <<: *arm_check             # guards which stand poses it reaches, from a start off by the same
+    model: navigate            # margins (a failed drive fails the delivery: priced like a missed grasp)
 optimizer_settings:            # per optimizer (by name): stop once the summed predicted duration
   genetic: {tol: 0.01}         # improves by < 10 ms over `patience` generations
 figures:
