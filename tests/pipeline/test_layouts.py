@@ -1,0 +1,47 @@
+"""The kitchen room layouts in layouts/scenario/: each joins through hydra.searchpath as an
+execution scenario with kitchen_two_cups' modes, and every layout its sampler can draw (the
+corners of its table ranges) is one the path planner accepts."""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import pytest
+from hydra.utils import instantiate
+from omegaconf import OmegaConf
+
+from hri_pipeline.pipeline.scenario_settings import ExecutionScenario, load_scenario
+from hri_pipeline.pipeline.tasks import flatten_belief
+from tests.conftest import REPO, compose_config
+
+LAYOUTS = REPO / "layouts"
+NAMES = sorted(p.stem for p in (LAYOUTS / "scenario").glob("*.yaml"))
+
+
+@pytest.fixture(scope="module")
+def planner():
+    return instantiate(compose_config(["robot=b21"]).robot.navigation, _convert_="all")
+
+
+def test_there_are_layouts():
+    assert "kitchen_two_cups_behind" in NAMES
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_layout_is_an_execution_scenario_the_planner_accepts(name, planner):
+    cfg = compose_config(["robot=b21", f"scenario={name}", f"hydra.searchpath=[file://{LAYOUTS}]"])
+    scenario = load_scenario(OmegaConf.to_container(cfg.scenario, resolve=True))
+    base = load_scenario(OmegaConf.to_container(compose_config(["robot=b21", "scenario=kitchen_two_cups"]).scenario, resolve=True))
+    assert isinstance(scenario, ExecutionScenario) and scenario.name == name
+    assert scenario.modes == base.modes and scenario.baseline == base.baseline and scenario.checks == base.checks
+
+    example = flatten_belief(scenario.task.example_belief)
+    planner.check_layout(np.array([[example[f"{t}.x"], example[f"{t}.y"]] for t in ("table_a", "table_b")]))
+    sampler = flatten_belief(scenario.task.belief_sampler)
+    ranges = [(sampler[f"{t}.{a}"]["low"], sampler[f"{t}.{a}"]["high"]) for t in ("table_a", "table_b") for a in ("x", "y")]
+    for corner in itertools.product(*ranges):
+        planner.check_layout(np.reshape(corner, (2, 2)))
+    for t in ("table_a", "table_b"):  # the example lies within its ranges
+        for a in ("x", "y"):
+            assert sampler[f"{t}.{a}"]["low"] <= example[f"{t}.{a}"] <= sampler[f"{t}.{a}"]["high"]
