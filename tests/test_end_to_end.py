@@ -135,6 +135,8 @@ def test_soccer_refinement_runs_end_to_end(tmp_path, tracking_overrides, capsys)
         "robot.actions.goto_pose_near_ball.n_test=20",
         "robot.actions.approach_ball_from_subgoal.n_train=40",
         "robot.actions.approach_ball_from_subgoal.n_test=20",
+        "robot.actions.approach_ball_guard.n_train=60",
+        "robot.actions.approach_ball_guard.n_test=20",
         "collection.chunk_size=20",
         "workers=1",
     ]
