@@ -22,6 +22,8 @@ collection:
   batch_episodes: 100   # with until_stable: episodes added per round
   tolerance: 0.03       # with until_stable: relative MAE change counted as stable
   patience: 2           # with until_stable: stable rounds needed
+  reuse: auto           # auto: reuse tracked data/models only if config and code match; never: always
+                        # collect and train anew; any: reuse whatever matches the config (warns if its code differs)
 
 hydra:
   job:

@@ -8,8 +8,6 @@ reuses the tracked dataset and only trains.
 
 from __future__ import annotations
 
-import hashlib
-import json
 import time
 from dataclasses import dataclass
 from typing import Any, Mapping
@@ -20,10 +18,12 @@ from hydra.utils import instantiate
 
 from hri_pipeline.models import rules_text
 from hri_pipeline.pipeline import plots
-from hri_pipeline.pipeline.collection import collect
+from hri_pipeline.pipeline.code_fingerprint import fingerprints, target_modules
+from hri_pipeline.pipeline.collection import collect, content_key
 from hri_pipeline.pipeline.context import ActionSpec, RunContext
 from hri_pipeline.pipeline.errors import MissingModelError
 from hri_pipeline.pipeline.locks import model_lock
+from hri_pipeline.pipeline.reuse import Identity, reuse_tracked
 from hri_pipeline.pipeline.training import (
     DurationScore,
     curve_sizes,
@@ -63,21 +63,25 @@ class DurationPredictor:
         return np.asarray(self.model.predict(self.features.transform(columns)), dtype=float)
 
 
-def content_key(payload: Mapping[str, Any]) -> str:
-    """A short, stable hash of a JSON-able payload (dataset and model identities)."""
-    return hashlib.sha256(json.dumps(payload, sort_keys=True, default=str).encode()).hexdigest()[:16]
+def model_identity(spec: ActionSpec, config: Mapping[str, Any], estimator: Mapping[str, Any]) -> Identity:
+    """A model's identity: its dataset's configuration plus ``config``, and the code of its
+    data, its feature space and its ``estimator`` (a learner or classifier config)."""
+    code = {**spec.collection.code(), **fingerprints(target_modules({"features": spec.features, "estimator": estimator}))}
+    return Identity(content_key({"dataset": spec.collection.config_key(), **config}), code)
 
 
-def model_key(ctx: RunContext, spec: ActionSpec) -> str:
-    return content_key(
-        {
-            "dataset": spec.collection.key(),
-            "n_train": spec.n_train,
-            "features": spec.features,
-            "learner": ctx.learner,
-            "until_stable": ctx.collection.until_stable and vars(ctx.collection),
-        }
-    )
+def duration_model_identity(ctx: RunContext, spec: ActionSpec) -> Identity:
+    settings = {k: v for k, v in vars(ctx.collection).items() if k != "reuse"}
+    return model_identity(spec, {"n_train": spec.n_train, "features": spec.features, "learner": ctx.learner,
+                                      "until_stable": ctx.collection.until_stable and settings}, ctx.learner)
+
+
+def find_model(ctx: RunContext, name: str, identity: Identity) -> tuple[Any, str, dict[str, float]] | None:
+    """The tracked model ``collection.reuse`` lets this run use (saying why when it retrains)."""
+    found, _ = reuse_tracked(ctx.collection.reuse, f"model {name}", identity,
+                             lambda **key: ctx.tracker.find_model(name, **key),
+                             lambda config_key: ctx.tracker.model_code(name, config_key), "training anew")
+    return found
 
 
 def registered_name(ctx: RunContext, action: str, kind: str = "duration") -> str:
@@ -96,14 +100,15 @@ def require_training_allowed(ctx: RunContext, name: str, key: str) -> None:
 def obtain_dataset(ctx: RunContext, spec: ActionSpec, split: str, n_episodes: int) -> tuple[pd.DataFrame, bool]:
     """The first ``n_episodes`` of ``split``: from MLflow when tracked, else collected and logged."""
     name = f"{spec.name}_{split}"
-    key = content_key({"collection": spec.collection.key(), "split": split, "n": n_episodes})
-    tracked = ctx.tracker.find_dataset(name, key)
-    if tracked is not None:
-        ctx.tracker.log_dataset(tracked, name, key, context="training" if split == "train" else split, target="duration_s")
-        return tracked, True
-    frame = collect(spec.collection, split, n_episodes, ctx.data_dir, ctx.executor, ctx.show_progress)
-    ctx.tracker.log_dataset(frame, name, key, context="training" if split == "train" else split, target="duration_s")
-    return frame, False
+    identity = Identity(content_key({"collection": spec.collection.config_key(), "split": split, "n": n_episodes}), spec.collection.code())
+    tracked, identity = reuse_tracked(ctx.collection.reuse, f"dataset {name}", identity,
+                            lambda **key: ctx.tracker.find_dataset(name, **key),
+                            lambda config_key: ctx.tracker.dataset_code(name, config_key), "collecting anew")
+    frame = tracked if tracked is not None else collect(
+        spec.collection, split, n_episodes, ctx.data_dir, ctx.executor, ctx.show_progress, reuse_chunks=ctx.collection.reuse != "never")
+    ctx.tracker.log_dataset(frame, name, identity.key, context="training" if split == "train" else split, target="duration_s",
+                            config_key=identity.config_key, code=identity.code)
+    return frame, tracked is not None
 
 
 def _grow_until_stable(ctx: RunContext, spec: ActionSpec, learner: Any, features: Any, test: pd.DataFrame) -> tuple[pd.DataFrame, list[DurationScore]]:
@@ -111,8 +116,10 @@ def _grow_until_stable(ctx: RunContext, spec: ActionSpec, learner: Any, features
     settings = ctx.collection
     scores: list[DurationScore] = []
     n = min(settings.batch_episodes, spec.n_train)
+    fresh = settings.reuse == "never"  # chunks of this run's earlier rounds are reused
     while True:
-        train = collect(spec.collection, "train", n, ctx.data_dir, ctx.executor, ctx.show_progress)
+        train = collect(spec.collection, "train", n, ctx.data_dir, ctx.executor, ctx.show_progress, reuse_chunks=not fresh)
+        fresh = False
         scores.append(score_duration_model(fit_duration_model(learner, features, train), features, test, n))
         if n >= spec.n_train or has_stabilised([s.mae_s for s in scores], settings.tolerance, settings.patience):
             return train, scores
@@ -122,15 +129,16 @@ def _grow_until_stable(ctx: RunContext, spec: ActionSpec, learner: Any, features
 def ensure_duration_model(ctx: RunContext, spec: ActionSpec) -> TrainedModel:
     """Load the tracked duration model for ``spec``, or collect, train, log and register it
     (once: a concurrent run on the same ``data_dir`` waits for it, then reuses it)."""
-    with model_lock(ctx.data_dir, "duration", model_key(ctx, spec)):
+    with model_lock(ctx.data_dir, "duration", duration_model_identity(ctx, spec).key):
         return _ensure_duration_model(ctx, spec)
 
 
 def _ensure_duration_model(ctx: RunContext, spec: ActionSpec) -> TrainedModel:
     features = instantiate(dict(spec.features), _convert_="all")
     name = registered_name(ctx, spec.name)
-    key = model_key(ctx, spec)
-    found = ctx.tracker.find_model(name, key)
+    identity = duration_model_identity(ctx, spec)
+    key = identity.key
+    found = find_model(ctx, name, identity)
     if found is not None:
         model, version, metrics = found
         return TrainedModel(spec.name, model, features, name, version, metrics, reused=True)
@@ -169,7 +177,8 @@ def _ensure_duration_model(ctx: RunContext, spec: ActionSpec) -> TrainedModel:
             ctx.tracker.log_metrics({"train/curve_mae_s": point.mae_s, "train/curve_relative_mae": point.relative_mae}, step=point.n_train)
         _log_model_figures(ctx, spec, model, features, test, curve, score)
         version = ctx.tracker.log_model(
-            model, name, key, list(features.names), rules_text(model, list(features.names)), metadata={"action": spec.name}
+            model, name, key, list(features.names), rules_text(model, list(features.names)), metadata={"action": spec.name},
+            config_key=identity.config_key, code=identity.code,
         )
     return TrainedModel(spec.name, model, features, name, version, metrics, reused=False)
 

@@ -13,6 +13,7 @@ import hashlib
 import json
 import math
 import os
+import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -23,12 +24,19 @@ import pandas as pd
 from hydra.utils import get_class, instantiate
 
 from hri_pipeline.executors import Executor
+from hri_pipeline.pipeline.code_fingerprint import fingerprints, target_modules
 from hri_pipeline.pipeline.progress import Progress
 from hri_pipeline.pipeline.sampling import Distribution, episode_rng, parse_sampler, sample_parameters
 
 MAX_DRAWS = 1000
 
 OUTCOME_COLUMNS = ("duration_s", "success", "failure")
+
+MISSING = "missing"
+PARTIAL = "partial: the last chunk of a smaller dataset"
+
+DATA_MODULES = ("hri_pipeline.pipeline.sampling",)
+"""Modules that shape every dataset besides the skill's and the world's (with their imports)."""
 
 
 @dataclass(frozen=True)
@@ -47,9 +55,9 @@ class CollectionSpec:
         if self.chunk_size < 1:
             raise ValueError(f"collection.chunk_size must be >= 1, got {self.chunk_size}")
 
-    def key(self) -> str:
-        """A content hash: same spec -> same key -> the same tracked dataset."""
-        payload = json.dumps(
+    def config_key(self) -> str:
+        """A hash of the configuration alone (what ``collection.reuse=any`` matches on)."""
+        return content_key(
             {
                 "action": self.action,
                 "world": self.world,
@@ -59,11 +67,23 @@ class CollectionSpec:
                 "chunk_size": self.chunk_size,
                 "extra": self.extra,
                 **({"valid_starts": True} if hasattr(get_class(self.skill["_target_"]), "start_is_valid") else {}),
-            },
-            sort_keys=True,
-            default=str,
+            }
         )
-        return hashlib.sha256(payload.encode()).hexdigest()[:16]
+
+    def code(self) -> dict[str, str]:
+        """Fingerprints of the code that produces the episodes: the skill's and the world's
+        modules, the sampler and what they import of hri_pipeline (noise, controllers, ...)."""
+        return fingerprints(target_modules({"world": self.world, "skill": self.skill}) + list(DATA_MODULES))
+
+    def key(self) -> str:
+        """A content hash of configuration and code: same spec and code -> same key -> the same
+        tracked dataset; a changed controller gives a new key, hence fresh data."""
+        return content_key({"config": self.config_key(), "code": self.code()})
+
+
+def content_key(payload: Mapping[str, Any]) -> str:
+    """A short, stable hash of a JSON-able payload (dataset and model identities)."""
+    return hashlib.sha256(json.dumps(payload, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
 
 def run_chunk(spec: CollectionSpec, split: str, chunk: int, n_episodes: int) -> pd.DataFrame:
@@ -118,31 +138,79 @@ def draw_episodes(spec: CollectionSpec, split: str, ids: Sequence[int]) -> list[
 
 
 class ChunkStore:
-    """Chunks of one dataset split on disk: ``<root>/<action>/<key>/<split>/chunk_00000.parquet``."""
+    """Chunks of one dataset split on disk: ``<root>/<action>/<key>/<split>/chunk_00000.parquet``,
+    each with a manifest ``chunk_00000.json`` of its episode ids and the sha256 of its bytes.
+
+    A chunk is accepted only if it holds exactly the episode ids asked for and its bytes hash
+    to what its manifest recorded when it was written; a chunk copied over another, truncated,
+    torn or without a manifest is collected again."""
 
     def __init__(self, root: str | Path, spec: CollectionSpec, split: str) -> None:
+        self.chunk_size = spec.chunk_size
         self.directory = Path(root) / spec.action / spec.key() / split
         self.directory.mkdir(parents=True, exist_ok=True)
 
     def path(self, chunk: int) -> Path:
         return self.directory / f"chunk_{chunk:05d}.parquet"
 
-    def has(self, chunk: int, expected_rows: int) -> bool:
+    def manifest_path(self, chunk: int) -> Path:
+        return self.path(chunk).with_suffix(".json")
+
+    def episodes(self, chunk: int, n_episodes: int) -> range:
+        """The episode ids chunk ``chunk`` holds in a dataset of ``n_episodes``."""
+        start = chunk * self.chunk_size
+        return range(start, min(start + self.chunk_size, n_episodes))
+
+    def problem(self, chunk: int, episodes: Sequence[int]) -> str | None:
+        """Why the stored chunk cannot be used for ``episodes``: None if it can, ``MISSING``,
+        ``PARTIAL`` (the last chunk of a smaller dataset) or what is wrong with it."""
         path = self.path(chunk)
         if not path.exists():
-            return False
+            return MISSING
         try:
-            return len(pd.read_parquet(path, columns=["episode"])) == expected_rows
-        except Exception:  # a torn or foreign file: collect that chunk again
-            return False
+            manifest = json.loads(self.manifest_path(chunk).read_text())
+        except (OSError, ValueError):
+            return "no readable manifest"
+        if manifest.get("sha256") != _file_sha256(path):
+            return "its content does not match the hash recorded when it was written"
+        try:
+            held = pd.read_parquet(path, columns=["episode"])["episode"].tolist()
+        except Exception as error:  # a file that hashes right but is no chunk of ours
+            return f"unreadable ({type(error).__name__})"
+        if manifest.get("episodes") == held and held == list(episodes)[: len(held)] and len(held) < len(episodes):
+            return PARTIAL
+        if held != list(episodes) or manifest.get("episodes") != held:
+            return f"it holds episodes {_span(held)}, expected {_span(list(episodes))}"
+        return None
+
+    def has(self, chunk: int, episodes: Sequence[int]) -> bool:
+        return self.problem(chunk, episodes) is None
 
     def write(self, chunk: int, frame: pd.DataFrame) -> None:
+        """Write the chunk and then its manifest, each atomically (a crash between the two
+        leaves a chunk whose hash does not match, which is collected again)."""
         tmp = self.path(chunk).with_suffix(f".tmp{os.getpid()}")
         frame.to_parquet(tmp, index=False)
+        manifest = {"episodes": [int(e) for e in frame["episode"]], "sha256": _file_sha256(tmp)}
+        manifest_tmp = self.manifest_path(chunk).with_suffix(f".json.tmp{os.getpid()}")
+        manifest_tmp.write_text(json.dumps(manifest))
         os.replace(tmp, self.path(chunk))
+        os.replace(manifest_tmp, self.manifest_path(chunk))
 
     def read(self, chunks: range) -> pd.DataFrame:
         return pd.concat([pd.read_parquet(self.path(c)) for c in chunks], ignore_index=True)
+
+
+def _file_sha256(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def _span(ids: Sequence[int]) -> str:
+    if not ids:
+        return "none"
+    if list(ids) == list(range(ids[0], ids[0] + len(ids))):
+        return f"{ids[0]}-{ids[-1]}"
+    return ", ".join(map(str, ids[:8])) + (", ..." if len(ids) > 8 else "")
 
 
 def collect(
@@ -153,22 +221,20 @@ def collect(
     executor: Executor,
     show_progress: bool = True,
     on_chunk: Callable[[int], None] | None = None,
+    reuse_chunks: bool = True,
 ) -> pd.DataFrame:
-    """Collect ``n_episodes`` episodes of ``split`` on ``executor`` (resuming from stored chunks)."""
+    """Collect ``n_episodes`` episodes of ``split`` on ``executor``, resuming from the stored
+    chunks that pass their checks (all are collected again without ``reuse_chunks``); a stored
+    chunk that fails them is named in a warning on stderr and collected again."""
     if n_episodes < 1:
         raise ValueError(f"n_episodes must be >= 1, got {n_episodes}")
     store = ChunkStore(data_dir, spec, split)
     chunks = range(math.ceil(n_episodes / spec.chunk_size))
-
-    def rows_in(chunk: int) -> int:
-        return min(spec.chunk_size, n_episodes - chunk * spec.chunk_size)
-
-    # A chunk that was stored for a smaller n (the last, partial one) is collected again.
-    todo = [c for c in chunks if not store.has(c, rows_in(c))]
+    todo = list(chunks) if not reuse_chunks else [c for c in chunks if _stale(store, c, store.episodes(c, n_episodes))]
     progress = Progress(
         f"collect {spec.action}/{split}",
         total=n_episodes,
-        done=n_episodes - sum(rows_in(c) for c in todo),
+        done=n_episodes - sum(len(store.episodes(c, n_episodes)) for c in todo),
         enabled=show_progress,
     )
     started = time.perf_counter()
@@ -182,6 +248,14 @@ def collect(
                 on_chunk(chunk)
     progress.close()
     return store.read(chunks).sort_values("episode", ignore_index=True)
+
+
+def _stale(store: ChunkStore, chunk: int, episodes: range) -> bool:
+    """True if the chunk must be collected (again); warns unless it is missing or partial."""
+    problem = store.problem(chunk, episodes)
+    if problem not in (None, MISSING, PARTIAL):
+        print(f"warning: chunk {store.path(chunk)}: {problem}; collecting it again", file=sys.stderr)
+    return problem is not None
 
 
 def _indexed_chunk(spec: CollectionSpec, split: str, chunk: int, n_episodes: int) -> tuple[int, pd.DataFrame]:

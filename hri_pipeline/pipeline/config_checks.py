@@ -15,6 +15,7 @@ from typing import Any, Iterator, Mapping
 from omegaconf import DictConfig, OmegaConf
 
 from hri_pipeline.pipeline.errors import ConfigError
+from hri_pipeline.pipeline.reuse import REUSE_POLICIES
 
 
 @dataclass(frozen=True)
@@ -23,12 +24,15 @@ class Rule:
     kind: type
     minimum: float | None = None
     exclusive_minimum: bool = False
+    choices: tuple[str, ...] | None = None
 
     def matches(self, path: str) -> bool:
         regex = "^" + re.escape(self.pattern).replace(r"\*", "[^.]*") + "$"
         return re.match(regex, path) is not None
 
     def check(self, path: str, value: Any) -> None:
+        if self.choices is not None and value not in self.choices:
+            raise ConfigError(f"{path} must be one of {list(self.choices)}, got {value!r}")
         if self.kind is int and (isinstance(value, bool) or not isinstance(value, int)):
             raise ConfigError(f"{path} must be an integer, got {value!r}")
         if self.kind is float:
@@ -53,6 +57,7 @@ RULES = (
     Rule("collection.batch_episodes", int, 1),
     Rule("collection.patience", int, 1),
     Rule("collection.tolerance", float, 0, exclusive_minimum=True),
+    Rule("collection.reuse", str, choices=REUSE_POLICIES),
     Rule("robot.actions.*.n_train", int, 1),
     Rule("robot.actions.*.n_test", int, 1),
     Rule("robot.world.*_mps", float, 0, exclusive_minimum=True),

@@ -41,6 +41,8 @@ class CollectionSettings:
     batch_episodes: int = 100
     tolerance: float = 0.03
     patience: int = 2
+    reuse: str = "auto"
+    """``auto`` | ``never`` | ``any``: which tracked datasets and models a run reuses (``reuse``)."""
 
 
 @dataclass

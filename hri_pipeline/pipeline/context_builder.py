@@ -74,6 +74,7 @@ def build_context(cfg: DictConfig, scenario: Any) -> RunContext:
             batch_episodes=int(cfg.collection.batch_episodes),
             tolerance=float(cfg.collection.tolerance),
             patience=int(cfg.collection.patience),
+            reuse=str(cfg.collection.reuse),
         ),
         tracker=Tracker(str(tracking.tracking_uri), str(tracking.experiment), str(tracking.artifact_root)),
     )

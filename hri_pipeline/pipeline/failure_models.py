@@ -16,9 +16,10 @@ from sklearn.utils import check_array
 
 from hri_pipeline.models import rules_text
 from hri_pipeline.pipeline import failure_plots
-from hri_pipeline.pipeline.action_models import content_key, obtain_dataset, registered_name, require_training_allowed
+from hri_pipeline.pipeline.action_models import find_model, model_identity, obtain_dataset, registered_name, require_training_allowed
 from hri_pipeline.pipeline.context import ActionSpec, RunContext
 from hri_pipeline.pipeline.locks import model_lock
+from hri_pipeline.pipeline.reuse import Identity
 
 
 @dataclass(frozen=True)
@@ -172,15 +173,16 @@ def classification_metrics(observed_success: np.ndarray, predicted_success: np.n
     }
 
 
-def failure_model_key(ctx: RunContext, spec: ActionSpec) -> str:
-    return content_key({"dataset": spec.collection.key(), "n_train": spec.n_train, "n_test": spec.n_test,
-                        "features": spec.features, "classifier": spec.classifier or ctx.classifier})
+def failure_model_identity(ctx: RunContext, spec: ActionSpec) -> Identity:
+    classifier = spec.classifier or ctx.classifier
+    return model_identity(spec, {"n_train": spec.n_train, "n_test": spec.n_test, "features": spec.features,
+                                      "classifier": classifier}, classifier)
 
 
 def ensure_failure_model(ctx: RunContext, spec: ActionSpec) -> TrainedClassifier:
     """Load the tracked failure model of ``spec`` or collect, train, log and register it
     (once: a concurrent run on the same ``data_dir`` waits for it, then reuses it)."""
-    with model_lock(ctx.data_dir, "failure", failure_model_key(ctx, spec)):
+    with model_lock(ctx.data_dir, "failure", failure_model_identity(ctx, spec).key):
         return _ensure_failure_model(ctx, spec)
 
 
@@ -188,8 +190,9 @@ def _ensure_failure_model(ctx: RunContext, spec: ActionSpec) -> TrainedClassifie
     features = instantiate(dict(spec.features), _convert_="all")
     name = registered_name(ctx, spec.name, "failure")
     classifier = spec.classifier or ctx.classifier
-    key = failure_model_key(ctx, spec)
-    found = ctx.tracker.find_model(name, key)
+    identity = failure_model_identity(ctx, spec)
+    key = identity.key
+    found = find_model(ctx, name, identity)
     if found is not None:
         model, version, metrics = found
         return TrainedClassifier(spec.name, model, features, version, metrics, reused=True)
@@ -215,5 +218,6 @@ def _ensure_failure_model(ctx: RunContext, spec: ActionSpec) -> TrainedClassifie
         ctx.tracker.log_figure(figure, f"figures/{spec.name}_confusion.png")
         failure_plots.close(figure)
         version = ctx.tracker.log_model(model, name, key, list(features.names), rules_text(model, list(features.names)),
-                                        metadata={"action": spec.name, "kind": "failure"})
+                                        metadata={"action": spec.name, "kind": "failure"},
+                                        config_key=identity.config_key, code=identity.code)
     return TrainedClassifier(spec.name, model, features, version, metrics, reused=False)

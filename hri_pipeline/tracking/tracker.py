@@ -29,6 +29,10 @@ from hri_pipeline.tracking.store import check_store, store_lock
 
 DATASET_KEY_TAG = "hri.dataset_key"
 MODEL_KEY_TAG = "hri.model_key"
+CONFIG_KEY_TAG = {"dataset": "hri.dataset_config_key", "model": "hri.model_config_key"}
+"""The hash of the configuration alone (a key also covers the code)."""
+CODE_TAG = {"dataset": "hri.dataset_code", "model": "hri.model_code"}
+"""JSON: module -> fingerprint of the code that made the dataset or model."""
 ENV_TRACKING_URI = "MLFLOW_TRACKING_URI"
 EXPERIMENT_KIND_TAG = "mlflow.experimentKind"
 EXPERIMENT_KIND = "custom_model_development"
@@ -148,8 +152,12 @@ class Tracker:
         mlflow.log_figure(figure, artifact_file)
 
     # ------------------------------------------------------------ datasets
-    def log_dataset(self, frame: pd.DataFrame, name: str, key: str, context: str, target: str | None = None) -> None:
-        """Log ``frame`` as a Parquet artifact and as an MLflow input dataset tagged with ``key``."""
+    def log_dataset(
+        self, frame: pd.DataFrame, name: str, key: str, context: str, target: str | None = None,
+        config_key: str | None = None, code: Mapping[str, str] | None = None,
+    ) -> None:
+        """Log ``frame`` as a Parquet artifact and as an MLflow input dataset tagged with ``key``
+        (and, when given, its ``config_key`` and the ``code`` fingerprints that made it)."""
         with tempfile.TemporaryDirectory() as tmp:
             path = Path(tmp) / f"{name}.parquet"
             frame.to_parquet(path, index=False)
@@ -158,6 +166,7 @@ class Tracker:
         dataset = mlflow.data.from_pandas(frame, source=source, name=name, targets=target)
         mlflow.log_input(dataset, context=context, tags={DATASET_KEY_TAG: key})
         mlflow.set_tag(f"{DATASET_KEY_TAG}.{name}", key)
+        mlflow.set_tags(_identity_tags("dataset", config_key, code, suffix=f".{name}"))
 
     def _dataset_source(self, artifact_uri: str) -> Any:
         """Where a logged dataset can be read: the artifact's file URI, or, for artifacts proxied
@@ -171,19 +180,31 @@ class Tracker:
         server = f"http://{parsed.netloc}" if parsed.netloc else self.tracking_uri.rstrip("/")
         return HTTPDatasetSource(f"{server}/api/2.0/mlflow-artifacts/artifacts/{parsed.path.lstrip('/')}")
 
-    def find_dataset(self, name: str, key: str) -> pd.DataFrame | None:
-        """The newest tracked dataset ``name`` logged with ``key``, or ``None``."""
+    def find_dataset(self, name: str, key: str | None = None, config_key: str | None = None) -> pd.DataFrame | None:
+        """The newest tracked dataset ``name`` logged with ``key`` (or with ``config_key``,
+        whatever its code), or ``None``."""
+        run = self._dataset_run(name, key, config_key)
+        if run is None:
+            return None
+        with tempfile.TemporaryDirectory() as tmp:
+            local = self.client.download_artifacts(run.info.run_id, f"datasets/{name}.parquet", tmp)
+            return pd.read_parquet(local)
+
+    def dataset_code(self, name: str, config_key: str) -> dict[str, str] | None:
+        """The code fingerprints of the newest dataset ``name`` with ``config_key`` ({} if it
+        recorded none), or ``None`` if there is no such dataset."""
+        run = self._dataset_run(name, None, config_key)
+        return None if run is None else json.loads(run.data.tags.get(f"{CODE_TAG['dataset']}.{name}", "{}"))
+
+    def _dataset_run(self, name: str, key: str | None, config_key: str | None) -> Any:
+        tag, value = (f"{DATASET_KEY_TAG}.{name}", key) if key is not None else (f"{CONFIG_KEY_TAG['dataset']}.{name}", config_key)
         runs = self.client.search_runs(
             [self._experiment_id],
-            filter_string=f"tags.`{DATASET_KEY_TAG}.{name}` = '{key}' and attributes.status = 'FINISHED'",
+            filter_string=f"tags.`{tag}` = '{value}' and attributes.status = 'FINISHED'",
             order_by=["attributes.start_time DESC"],
             max_results=1,
         )
-        if not runs:
-            return None
-        with tempfile.TemporaryDirectory() as tmp:
-            local = self.client.download_artifacts(runs[0].info.run_id, f"datasets/{name}.parquet", tmp)
-            return pd.read_parquet(local)
+        return runs[0] if runs else None
 
     # -------------------------------------------------------------- models
     def log_model(
@@ -194,8 +215,11 @@ class Tracker:
         feature_names: list[str],
         rules_text: str,
         metadata: Mapping[str, Any] | None = None,
+        config_key: str | None = None,
+        code: Mapping[str, str] | None = None,
     ) -> str:
-        """Log and register a fitted scikit-learn-compatible model; returns the version."""
+        """Log and register a fitted scikit-learn-compatible model, tagged with ``key`` (and,
+        when given, its ``config_key`` and ``code`` fingerprints); returns the version."""
         import mlflow.sklearn  # imported lazily: it is slow to import
 
         info = mlflow.sklearn.log_model(
@@ -211,23 +235,44 @@ class Tracker:
         version = str(info.registered_model_version)
         self.client.set_model_version_tag(registered_name, version, MODEL_KEY_TAG, key)
         self.client.set_model_version_tag(registered_name, version, "feature_names", json.dumps(feature_names))
+        for tag, value in _identity_tags("model", config_key, code).items():
+            self.client.set_model_version_tag(registered_name, version, tag, value)
         mlflow.set_tag(MODEL_KEY_TAG, key)
         return version
 
-    def find_model(self, registered_name: str, key: str) -> tuple[Any, str, dict[str, float]] | None:
-        """Load the newest registered version of ``registered_name`` tagged with ``key``,
-        with the metrics of the run that trained it."""
+    def find_model(
+        self, registered_name: str, key: str | None = None, config_key: str | None = None
+    ) -> tuple[Any, str, dict[str, float]] | None:
+        """Load the newest registered version of ``registered_name`` tagged with ``key`` (or
+        with ``config_key``, whatever its code), with the metrics of the run that trained it."""
         import mlflow.sklearn
 
-        try:
-            versions = self.client.search_model_versions(
-                f"name = '{registered_name}' and tags.`{MODEL_KEY_TAG}` = '{key}'"
-            )
-        except mlflow.exceptions.MlflowException:
+        newest = self._model_version(registered_name, key, config_key)
+        if newest is None:
             return None
-        if not versions:
-            return None
-        newest = max(versions, key=lambda v: int(v.version))
         model = mlflow.sklearn.load_model(f"models:/{registered_name}/{newest.version}")
         metrics = dict(self.client.get_run(newest.run_id).data.metrics) if newest.run_id else {}
         return model, str(newest.version), metrics
+
+    def model_code(self, registered_name: str, config_key: str) -> dict[str, str] | None:
+        """The code fingerprints of the newest version with ``config_key`` ({} if it recorded
+        none), or ``None`` if there is no such version."""
+        newest = self._model_version(registered_name, None, config_key)
+        return None if newest is None else json.loads(newest.tags.get(CODE_TAG["model"], "{}"))
+
+    def _model_version(self, registered_name: str, key: str | None, config_key: str | None) -> Any:
+        tag, value = (MODEL_KEY_TAG, key) if key is not None else (CONFIG_KEY_TAG["model"], config_key)
+        try:
+            versions = self.client.search_model_versions(f"name = '{registered_name}' and tags.`{tag}` = '{value}'")
+        except MlflowException:
+            return None
+        return max(versions, key=lambda v: int(v.version)) if versions else None
+
+
+def _identity_tags(kind: str, config_key: str | None, code: Mapping[str, str] | None, suffix: str = "") -> dict[str, str]:
+    tags = {}
+    if config_key is not None:
+        tags[CONFIG_KEY_TAG[kind] + suffix] = config_key
+    if code is not None:
+        tags[CODE_TAG[kind] + suffix] = json.dumps(dict(code), sort_keys=True)
+    return tags

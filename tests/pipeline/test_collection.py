@@ -43,7 +43,7 @@ def test_interrupted_collection_resumes_where_it_stopped(tmp_path):
     with pytest.raises(KeyboardInterrupt):
         collect(SPEC, "train", 9, tmp_path / "run", executor=LocalExecutor(1), show_progress=False, on_chunk=interrupt)
     store = ChunkStore(tmp_path / "run", SPEC, "train")
-    assert sum(store.has(c, 3) for c in range(3)) == 1  # the finished chunk was kept
+    assert sum(store.has(c, store.episodes(c, 9)) for c in range(3)) == 1  # the finished chunk was kept
 
     rerun = []
     resumed = collect(SPEC, "train", 9, tmp_path / "run", executor=LocalExecutor(1), show_progress=False, on_chunk=rerun.append)
@@ -68,3 +68,44 @@ def test_bad_counts_are_rejected(tmp_path):
         collect(SPEC, "train", 0, tmp_path, LocalExecutor(1))
     with pytest.raises(ValueError, match="workers"):
         LocalExecutor(0)
+
+
+def test_swapped_and_truncated_chunks_are_collected_again(tmp_path, capsys):
+    clean = collect(SPEC, "train", 9, tmp_path, executor=LocalExecutor(1), show_progress=False)
+    store = ChunkStore(tmp_path, SPEC, "train")
+    for suffix in (".parquet", ".json"):  # two valid chunks, each with its own manifest, swapped
+        first, second = store.path(0).with_suffix(suffix), store.path(1).with_suffix(suffix)
+        first_bytes = first.read_bytes()
+        first.write_bytes(second.read_bytes())
+        second.write_bytes(first_bytes)
+    truncated = store.path(2).read_bytes()
+    store.path(2).write_bytes(truncated[: len(truncated) // 2])
+    capsys.readouterr()
+
+    rerun = []
+    again = collect(SPEC, "train", 9, tmp_path, executor=LocalExecutor(1), show_progress=False, on_chunk=rerun.append)
+    assert sorted(rerun) == [0, 1, 2]
+    pd.testing.assert_frame_equal(again, clean)
+    err = capsys.readouterr().err
+    assert f"chunk {store.path(0)}: it holds episodes 3-5, expected 0-2; collecting it again" in err
+    assert f"chunk {store.path(1)}: it holds episodes 0-2, expected 3-5" in err
+    assert f"chunk {store.path(2)}: its content does not match the hash recorded when it was written" in err
+
+
+def frame_of(episodes):
+    return pd.DataFrame({"episode": list(episodes), "x": [0.5 * e for e in episodes], "duration_s": 1.0, "success": True, "failure": ""})
+
+
+def test_a_chunk_is_accepted_only_with_its_ids_and_recorded_hash(tmp_path):
+    store = ChunkStore(tmp_path, SPEC, "train")
+    for chunk in range(3):
+        store.write(chunk, frame_of(store.episodes(chunk, 9)))
+    assert all(store.has(c, store.episodes(c, 9)) for c in range(3))
+    store.path(1).write_bytes(store.path(0).read_bytes())  # the case: a valid chunk copied over another
+    assert "does not match the hash" in store.problem(1, store.episodes(1, 9))
+    store.manifest_path(2).unlink()
+    assert store.problem(2, store.episodes(2, 9)) == "no readable manifest"
+    assert store.problem(3, range(9, 12)) == "missing"
+    store.write(3, frame_of([9]))  # the last chunk of a 10-episode dataset, asked for in one of 12
+    assert store.problem(3, range(9, 12)).startswith("partial")
+    assert store.has(3, range(9, 10))
