@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 from hydra.utils import instantiate
@@ -39,10 +41,21 @@ def test_lgbm_defaults_use_linear_trees() -> None:
     assert learner.get_params()["linear_tree"] is True and learner.n_estimators == 10
 
 
-def test_rules_text_for_model_tree_and_decision_trees(xy) -> None:
+def test_rules_text_of_a_known_model_tree_names_its_split_and_leaf_models() -> None:
+    rng = np.random.default_rng(0)
+    X = rng.uniform(-1, 1, (200, 2))
+    y = np.where(X[:, 0] <= 0.3, 1.0 + 2.0 * X[:, 1], 5.0 - 1.0 * X[:, 1])  # two linear pieces, split at dist = 0.3
+    text = rules_text(M5ModelTree(smoothing=False).fit(X, y), ["dist", "v"])
+    rules = re.findall(r"IF dist (<=|>) (-?[\d.]+) THEN y = (-?[\d.]+)\*v \+ (-?[\d.]+)  \[n=(\d+)\]", text)
+    assert [r[0] for r in rules] == ["<=", ">"], text
+    threshold = float(rules[0][1])
+    assert rules[1][1] == rules[0][1] and 0.25 < threshold < 0.35
+    assert [(float(r[2]), float(r[3])) for r in rules] == [(2.0, 1.0), (-1.0, 5.0)]
+    assert [int(r[4]) for r in rules] == [int(np.sum(X[:, 0] <= threshold)), int(np.sum(X[:, 0] > threshold))]
+
+
+def test_rules_text_for_decision_trees_and_learners_without_rules(xy) -> None:
     X, y = xy
-    m5 = M5ModelTree().fit(X, y)
-    assert rules_text(m5, NAMES) == m5.export_text(NAMES)
     failure = instantiate({"_target_": TARGETS["failure_tree"], "max_depth": 2}).fit(X, np.where(X[:, 1] > 0.2, "Fail", "Success"))
     text = rules_text(failure, NAMES)
     assert "angle_at <=" in text and "class: Fail" in text

@@ -14,6 +14,7 @@ import mlflow
 import pytest
 
 from hri_pipeline.tracking import Tracker, TrackingConfigError, TrackingUnavailableError
+from hri_pipeline.tracking import store
 from hri_pipeline.tracking.store import sqlite_path
 from tests.conftest import subprocess_env
 
@@ -24,11 +25,14 @@ def test_sqlite_paths():
     assert sqlite_path("sqlite:///:memory:") is None and sqlite_path("http://host:5000") is None
 
 
-def test_unreachable_server_fails_fast_naming_the_uri(tmp_path):
-    started = time.monotonic()
+def test_unreachable_server_fails_fast_naming_the_uri(tmp_path, monkeypatch):
+    probes = []
+    real_get = store.requests.get
+    monkeypatch.setattr(store.requests, "get", lambda url, **kw: probes.append((url, kw)) or real_get(url, **kw))
     with pytest.raises(TrackingUnavailableError, match=r"tracking server http://127\.0\.0\.1:9 is not reachable"):
         Tracker("http://127.0.0.1:9", "test", str(tmp_path / "art"))
-    assert time.monotonic() - started < 30
+    # one bounded health probe, before MLflow (whose retries would take minutes) is touched
+    assert probes == [("http://127.0.0.1:9/health", {"timeout": store.HEALTH_TIMEOUT_S})]
 
 
 def test_sqlite_store_in_a_missing_directory_is_refused(tmp_path):
