@@ -9,7 +9,6 @@ from hydra.utils import get_class, instantiate
 
 from hri_pipeline.optimization import OPTIMIZERS
 from hri_pipeline.pipeline.action_models import ensure_duration_model
-from hri_pipeline.pipeline.assertion import SubgoalSpec
 from hri_pipeline.pipeline.collection import draw_episodes
 from hri_pipeline.pipeline.context import RunContext
 from hri_pipeline.pipeline.errors import ConfigError
@@ -17,7 +16,7 @@ from hri_pipeline.pipeline.failure_models import TrainedClassifier, ensure_failu
 from hri_pipeline.pipeline.modes import Assertion, Mode
 from hri_pipeline.pipeline.planning_stage import plan_task
 from hri_pipeline.pipeline.refinement import Predictor, Validity
-from hri_pipeline.pipeline.scenario_settings import AssertionSettings, CheckSettings, ExecutionScenario, SubgoalSettings
+from hri_pipeline.pipeline.scenario_settings import AssertionSettings, CheckSettings, ExecutionScenario
 from hri_pipeline.pipeline.tasks import EpisodeTask, bound_plan, flatten_belief, letter_plan, letter_waypoints, sample_beliefs
 
 
@@ -122,22 +121,12 @@ def _guard(models: Mapping[str, TrainedClassifier], check: CheckSettings, priced
     return models[check.model].guard(check, priced)
 
 
-def _subgoal_spec(settings: SubgoalSettings) -> SubgoalSpec:
-    return SubgoalSpec(settings.skill, settings.goal_parameters, settings.start_parameters,
-                       {k: tuple(v) for k, v in settings.ranges.items()}, dict(settings.context), dict(settings.aligned),
-                       {k: (str(v[0]), float(v[1])) for k, v in settings.near.items()})
-
-
 def _assertion(ctx: RunContext, a: AssertionSettings, models: Mapping[str, TrainedClassifier], priced: bool) -> Assertion:
-    try:
-        subgoal = _subgoal_spec(a.subgoal)
-        leg = _subgoal_spec(a.leg_subgoal) if a.leg_subgoal is not None else None
-    except (KeyError, ValueError) as error:
-        raise ConfigError(f"scenario.assertions: {error}") from error
+    leg = a.leg_subgoal
     return Assertion(
         before=a.before,
-        subgoal=subgoal,
-        subgoal_parameters=skill_parameters(ctx, subgoal.skill),
+        subgoal=a.subgoal,
+        subgoal_parameters=skill_parameters(ctx, a.subgoal.skill),
         leg_subgoal=leg,
         leg_parameters=skill_parameters(ctx, leg.skill) if leg is not None else (),
         leg_subgoals=a.leg_subgoals,

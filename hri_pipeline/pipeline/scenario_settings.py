@@ -17,6 +17,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, Literal, Mapping
 
+from hri_pipeline.pipeline.assertion import SubgoalSpec
 from hri_pipeline.pipeline.errors import ConfigError
 from hri_pipeline.pipeline.settings import NON_NEGATIVE, POSITIVE, PROBABILITY, Interval, bounded, load
 
@@ -127,19 +128,6 @@ class CheckSettings:
 
 
 @dataclass(frozen=True)
-class SubgoalSettings:
-    """How an asserted subgoal is built (``assertion.SubgoalSpec``)."""
-
-    skill: str
-    goal_parameters: tuple[str, ...]
-    start_parameters: tuple[str, ...]
-    ranges: Mapping[str, tuple[float, float]]
-    context: Mapping[str, str] = field(default_factory=dict)
-    aligned: Mapping[str, str] = field(default_factory=dict)
-    near: Mapping[str, tuple[str, float]] = field(default_factory=dict)
-
-
-@dataclass(frozen=True)
 class AssertionSettings:
     """Subgoal assertion before steps of skill ``before``: when refinement finds no choice for
     such a step that passes its failure checks, a ``subgoal`` is inserted before it; when the
@@ -148,8 +136,8 @@ class AssertionSettings:
     must also pass ``checks_from_subgoal`` (models learned at such starts)."""
 
     before: str
-    subgoal: SubgoalSettings
-    leg_subgoal: SubgoalSettings | None = None
+    subgoal: SubgoalSpec
+    leg_subgoal: SubgoalSpec | None = None
     leg_subgoals: int = bounded(NON_NEGATIVE, 1)
     checks_from_subgoal: Mapping[str, CheckSettings] = field(default_factory=dict)
 

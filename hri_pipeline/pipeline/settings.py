@@ -16,6 +16,7 @@ A dataclass may validate relations between its fields in ``__post_init__`` by ra
 
 from __future__ import annotations
 
+import collections.abc
 import dataclasses
 import difflib
 import math
@@ -89,8 +90,8 @@ def _dataclass(cls: type, data: Any, path: str) -> Any:
         values[name] = _value(hints[name], data[name], where, f.metadata.get("interval"))
     try:
         return cls(**values)
-    except ValueError as error:
-        raise ConfigError(f"{path}: {error}") from error
+    except (KeyError, ValueError) as error:  # the class's own consistency checks
+        raise ConfigError(f"{path}: {error.args[0] if error.args else error}") from error
 
 
 def _value(kind: Any, data: Any, path: str, interval: Interval | None) -> Any:
@@ -122,7 +123,7 @@ def _value(kind: Any, data: Any, path: str, interval: Interval | None) -> Any:
         if len(data) != len(args):
             raise ConfigError(f"{path} must be a list of {len(args)} values, got {data!r}")
         return tuple(_value(a, v, f"{path}[{i}]", interval) for i, (a, v) in enumerate(zip(args, data)))
-    if origin in (Mapping, dict, typing.Mapping, __import__("collections.abc").abc.Mapping):
+    if origin in (dict, collections.abc.Mapping):
         if not isinstance(data, Mapping):
             raise ConfigError(f"{path} must be a mapping, got {data!r}")
         key_kind, value_kind = args or (str, Any)
