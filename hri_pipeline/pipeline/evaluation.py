@@ -3,7 +3,8 @@
 Episodes run in batches on the run's executor (local worker processes or Ray tasks), each
 batch with its own world; episode ``i`` uses noise and optimiser generators seeded by
 ``(seed, i)`` only, so results do not depend on the executor or the number of workers, and
-every mode of one episode sees the same start and the same noise stream.
+every mode of one episode sees the same start and the same noise stream. A job may ask for
+another, independent stream of its episode (the oracle selects its grid point on those).
 """
 
 from __future__ import annotations
@@ -39,7 +40,8 @@ class ExecutionSetup:
 class EpisodeJob:
     """One execution: an episode's plan in one of the setup's modes (``pinned``: free values
     fixed beforehand, as the oracle's grid; ``setup``: the skill and parameters whose
-    ``reset_to`` starts the episode; ``belief``: the world's layout)."""
+    ``reset_to`` starts the episode; ``belief``: the world's layout; ``stream``: 0 is the
+    episode's own noise, which every mode sees, others are independent replicates)."""
 
     episode: int
     plan: InstantiatedPlan
@@ -47,11 +49,13 @@ class EpisodeJob:
     pinned: Mapping[str, float] | None = None
     setup: tuple[str, Mapping[str, float]] | None = None
     belief: Mapping[str, float] | None = None
+    stream: int = 0
 
 
-def _rngs(seed: int, episode: int) -> tuple[np.random.Generator, np.random.Generator]:
-    noise = np.random.default_rng(np.random.SeedSequence([seed, 7, episode]))
-    optimizer = np.random.default_rng(np.random.SeedSequence([seed, 8, episode]))
+def _rngs(seed: int, episode: int, stream: int = 0) -> tuple[np.random.Generator, np.random.Generator]:
+    replicate = [stream] if stream else []
+    noise = np.random.default_rng(np.random.SeedSequence([seed, 7, episode, *replicate]))
+    optimizer = np.random.default_rng(np.random.SeedSequence([seed, 8, episode, *replicate]))
     return noise, optimizer
 
 
@@ -65,7 +69,7 @@ def run_episodes(
     out = []
     try:
         for job in jobs:
-            noise_rng, optimizer_rng = _rngs(setup.seed, job.episode)
+            noise_rng, optimizer_rng = _rngs(setup.seed, job.episode, job.stream)
             outcome = execute_plan(
                 world, skills, job.plan, setup.modes[job.mode], setup.predictors, optimizer, noise_rng, optimizer_rng,
                 pinned=job.pinned, record_trajectory=record_trajectory, setup=job.setup, belief=job.belief,
@@ -74,6 +78,11 @@ def run_episodes(
     finally:
         world.close()
     return out
+
+
+def _run_batch(start: int, setup: ExecutionSetup, jobs: Sequence[EpisodeJob],
+               record_trajectory: bool) -> tuple[int, list[tuple[int, str, ChainOutcome]]]:
+    return start, run_episodes(setup, jobs, record_trajectory)
 
 
 def run_parallel(
@@ -85,15 +94,16 @@ def run_parallel(
     batch: int = 4,
     record_trajectory: bool = False,
 ) -> list[tuple[int, str, ChainOutcome]]:
-    """``run_episodes`` over batches of jobs on ``executor``, with progress."""
-    batches = [jobs[i : i + batch] for i in range(0, len(jobs), batch)]
+    """``run_episodes`` over batches of jobs on ``executor``, with progress; one result per
+    job, in the order of ``jobs``."""
+    calls = [(i, setup, jobs[i : i + batch], record_trajectory) for i in range(0, len(jobs), batch)]
     progress = Progress(label, total=len(jobs), enabled=show_progress, unit="run")
-    results: list[tuple[int, str, ChainOutcome]] = []
-    for part in executor.map_unordered(run_episodes, [(setup, b, record_trajectory) for b in batches]):
-        results.extend(part)
+    parts: dict[int, list[tuple[int, str, ChainOutcome]]] = {}
+    for start, part in executor.map_unordered(_run_batch, calls):
+        parts[start] = part
         progress.advance(len(part))
     progress.close()
-    return sorted(results, key=lambda r: (r[0], r[1]))
+    return [result for start in sorted(parts) for result in parts[start]]
 
 
 def outcomes_table(results: Sequence[tuple[int, str, ChainOutcome]]) -> pd.DataFrame:

@@ -1,13 +1,18 @@
-"""The oracle: the best execution found by brute force in simulation.
+"""The oracle: the best choice of free parameters found by brute force in simulation.
 
 Every combination of a grid over an episode's free parameters is executed with the same
 assertion and failure checks as the mode it bounds (asserted subgoals are refined as that
-mode refines them); the fastest successful execution is the oracle's time for the episode.
+mode refines them), on noise streams independent of the episode's own. The grid point that
+succeeded most often, and then was fastest on average, is the oracle's choice; it is executed
+once more on the episode's own noise stream, as every mode is, and that execution is the
+oracle's time. (The fastest of many noisy executions would be biased low: it picks the
+luckiest noise, not the best parameters.)
 """
 
 from __future__ import annotations
 
 import itertools
+from collections import defaultdict
 from dataclasses import replace
 from typing import Mapping, Sequence
 
@@ -29,17 +34,38 @@ def oracle_mode(like: Mode) -> Mode:
 DEFAULT_POINTS = 5
 
 
-def oracle_jobs(tasks: Sequence[EpisodeTask], points: int | Mapping[str, int]) -> list[EpisodeJob]:
-    """Every grid combination of each task's free parameters, pinned (``points``: per free
-    parameter, or one number for all; an angle's range is a circle, so its grid leaves out the
-    duplicate end)."""
+def grid_jobs(tasks: Sequence[EpisodeTask], points: int | Mapping[str, int], streams: int) -> list[EpisodeJob]:
+    """Every grid combination of each task's free parameters, pinned, on noise streams
+    1..``streams`` (``points``: per free parameter, or one number for all; an angle's range is
+    a circle, so its grid leaves out the duplicate end)."""
     jobs = []
     for task in tasks:
         low, high = task.plan.bounds
         axes = [_axis(name, lo, hi, points) for name, lo, hi in zip(task.plan.free_names, low, high)]
         for combo in itertools.product(*axes):
             pinned = dict(zip(task.plan.free_names, map(float, combo)))
-            jobs.append(EpisodeJob(task.episode, task.plan, ORACLE_MODE, pinned, task.setup, task.belief))
+            for stream in range(1, streams + 1):
+                jobs.append(EpisodeJob(task.episode, task.plan, ORACLE_MODE, pinned, task.setup, task.belief, stream))
+    return jobs
+
+
+def chosen_jobs(tasks: Sequence[EpisodeTask], grid: Sequence[EpisodeJob],
+                results: Sequence[tuple[int, str, ChainOutcome]]) -> list[EpisodeJob]:
+    """Per task, its grid point with the most successes and then the lowest mean successful
+    time (``results``: one per ``grid`` job, in order), pinned on the episode's own stream."""
+    runs: dict[tuple[int, tuple[tuple[str, float], ...]], list[ChainOutcome]] = defaultdict(list)
+    for job, (_, _, outcome) in zip(grid, results, strict=True):
+        runs[job.episode, tuple(job.pinned.items())].append(outcome)
+
+    def score(outcomes: list[ChainOutcome]) -> tuple[int, float]:
+        times = [o.duration_s for o in outcomes if o.success]
+        return len(times), -float(np.mean(times)) if times else -np.inf
+
+    jobs = []
+    for task in tasks:
+        points = {point: score(o) for (episode, point), o in runs.items() if episode == task.episode}
+        best = max(points, key=points.__getitem__)
+        jobs.append(EpisodeJob(task.episode, task.plan, ORACLE_MODE, dict(best), task.setup, task.belief))
     return jobs
 
 
@@ -48,12 +74,3 @@ def _axis(name: str, low: float, high: float, points: int | Mapping[str, int]) -
     if name.endswith("phi") and np.isclose(high - low, 2 * np.pi, atol=1e-3):
         return np.linspace(low, high, n, endpoint=False)
     return np.linspace(low, high, n)
-
-
-def best_times(results: Sequence[tuple[int, str, ChainOutcome]]) -> dict[int, float]:
-    """Episode -> the fastest successful grid execution (episodes with none are absent)."""
-    best: dict[int, float] = {}
-    for episode, _, outcome in results:
-        if outcome.success:
-            best[episode] = min(best.get(episode, np.inf), outcome.duration_s)
-    return best

@@ -160,12 +160,14 @@ class ModeSettings:
 @dataclass(frozen=True)
 class OracleSettings:
     """Brute force in simulation: a grid of the task's free parameters executed on the first
-    ``episodes`` episodes with ``like``'s assertion and checks; the best successful execution
-    bounds what refinement could gain."""
+    ``episodes`` episodes with ``like``'s assertion and checks; the grid point that does best
+    on independent noise, executed on the episode's own, bounds what refinement could gain."""
 
     episodes: int = bounded(NON_NEGATIVE, 0)
     points_per_parameter: int | Mapping[str, int] = bounded(Interval(2), 5)
     """Grid points per free parameter: one number for all, or per parameter name (others: 5)."""
+    selection_streams: int = bounded(Interval(1), 2)
+    """Independent noise streams on which every grid point is executed to choose the best."""
     like: str = "refined"
     bootstrap_samples: int = bounded(Interval(100), 2000)
 

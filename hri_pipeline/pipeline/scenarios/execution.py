@@ -28,7 +28,7 @@ from hri_pipeline.pipeline.execution_setup import (
     scenario_skills,
 )
 from hri_pipeline.pipeline.failure_models import TrainedClassifier
-from hri_pipeline.pipeline.oracle import ORACLE_MODE, best_times, oracle_jobs, oracle_mode
+from hri_pipeline.pipeline.oracle import ORACLE_MODE, chosen_jobs, grid_jobs, oracle_mode
 from hri_pipeline.pipeline.planning_stage import run_plan_stage
 from hri_pipeline.pipeline.scenario_settings import ExecutionScenario
 from hri_pipeline.pipeline.tasks import EpisodeTask, flatten_belief
@@ -149,28 +149,31 @@ def _oracle(ctx: RunContext, s: ExecutionScenario, setup: ExecutionSetup, tasks:
     if unknown:
         raise ConfigError(f"scenario.oracle.points_per_parameter names {unknown}, not free parameters of the task "
                           f"({list(tasks[0].plan.free_names)})")
-    results = run_parallel(setup, oracle_jobs(tasks, s.oracle.points_per_parameter), ctx.executor,
-                           "oracle (grid in simulation)", ctx.show_progress)
-    best = best_times(results)
+    grid = grid_jobs(tasks, points, s.oracle.selection_streams)
+    searched = run_parallel(setup, grid, ctx.executor, "oracle (grid in simulation)", ctx.show_progress)
+    chosen = chosen_jobs(tasks, grid, searched)
+    outcomes = {e: o for e, _, o in run_parallel(setup, chosen, ctx.executor, "oracle (its choice, episode noise)", False)}
     wide = table.pivot(index="episode", columns="mode", values=["duration_s", "success"])
     rows = []
     for task in tasks:
         e = task.episode
         done = bool(wide["success"][s.baseline][e]) and bool(wide["success"][s.oracle.like][e])
         rows.append({"episode": e, "t_b_s": wide["duration_s"][s.baseline][e], "t_m_s": wide["duration_s"][s.oracle.like][e],
-                     "t_oracle_s": best.get(e, np.nan), "oracle_found": e in best, "both_succeeded": done})
+                     "t_oracle_s": outcomes[e].duration_s, "oracle_succeeded": outcomes[e].success, "both_succeeded": done,
+                     **{f"oracle.{k}": v for k, v in outcomes[e].free_values.items()}})
     oracle = pd.DataFrame(rows)
     ctx.tracker.log_table(oracle, "tables/oracle.csv")
-    used = oracle[oracle["both_succeeded"] & oracle["oracle_found"]]
+    used = oracle[oracle["both_succeeded"] & oracle["oracle_succeeded"]]
     share = oracle_share(used["t_b_s"], used["t_m_s"], used["t_oracle_s"],
                          np.random.default_rng([ctx.seed, 11]), s.oracle.bootstrap_samples)
     ctx.tracker.log_metrics({"oracle/n_episodes": len(oracle), "oracle/n_used": share.n,
-                             "oracle/found_rate": float(oracle["oracle_found"].mean()),
+                             "oracle/success_rate": float(oracle["oracle_succeeded"].mean()),
                              "oracle/mean_t_oracle_s": share.t_oracle_s, "oracle/share_of_gain": share.share,
                              "oracle/share_low": share.low, "oracle/share_high": share.high})
-    print(f"oracle ({s.oracle.points_per_parameter} points per free parameter, {s.oracle.like}'s assertion and checks) "
-          f"over {share.n} of {len(oracle)} episodes (those where {s.baseline}, {s.oracle.like} and a grid point succeeded): "
-          f"t_b {share.t_baseline_s:.2f} s, t_m {share.t_mode_s:.2f} s, best grid execution {share.t_oracle_s:.2f} s; "
+    print(f"oracle ({points} points per free parameter, chosen on {s.oracle.selection_streams} independent noise "
+          f"streams, {s.oracle.like}'s assertion and checks) succeeded in {int(oracle['oracle_succeeded'].sum())} of "
+          f"{len(oracle)} episodes; over the {share.n} where {s.baseline}, {s.oracle.like} and the oracle succeeded: "
+          f"t_b {share.t_baseline_s:.2f} s, t_m {share.t_mode_s:.2f} s, oracle {share.t_oracle_s:.2f} s; "
           f"{s.oracle.like} achieves {100 * share.share:.0f} % of the oracle's gain "
           f"(95 % bootstrap interval {100 * share.low:.0f}-{100 * share.high:.0f} %)")
 

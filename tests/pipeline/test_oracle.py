@@ -1,0 +1,59 @@
+"""The oracle: a grid searched on independent noise, its choice executed on the episode's own."""
+
+from dataclasses import replace
+
+import numpy as np
+
+from hri_pipeline.executors import LocalExecutor
+from hri_pipeline.pipeline.evaluation import EpisodeJob, run_parallel
+from hri_pipeline.pipeline.execution import ChainOutcome, StepRecord
+from hri_pipeline.pipeline.oracle import ORACLE_MODE, chosen_jobs, grid_jobs, oracle_mode
+from hri_pipeline.pipeline.tasks import EpisodeTask
+
+from .test_evaluation import LETTERS, SETUP
+
+TASKS = [EpisodeTask(i, plan) for i, plan in enumerate(LETTERS)]
+
+
+def outcome(success: bool, duration_s: float) -> ChainOutcome:
+    step = StepRecord(0, "reach", duration_s, duration_s, success, "" if success else "timeout", 0.0, {})
+    return ChainOutcome(ORACLE_MODE, (step,), {}, (None,))
+
+
+def test_grid_pins_every_point_on_every_selection_stream_but_the_episodes_own():
+    jobs = grid_jobs(TASKS, 3, streams=2)
+    # L has one free waypoint velocity, U two: 3 + 9 points, each on streams 1 and 2
+    assert len(jobs) == 2 * (3 + 3 * 3)
+    assert {j.stream for j in jobs} == {1, 2}
+    for task in TASKS:
+        low, high = task.plan.bounds
+        points = {tuple(j.pinned.values()) for j in jobs if j.episode == task.episode}
+        assert len(points) == 3 ** len(task.plan.free_names)
+        assert all(np.all(low <= p) and np.all(np.asarray(p) <= high) for p in points)
+
+
+def test_choice_prefers_the_point_that_always_succeeds_then_the_fastest_on_average():
+    task = TASKS[0]
+    name = task.plan.free_names[0]
+    grid = [EpisodeJob(0, task.plan, ORACLE_MODE, {name: v}, stream=s) for v in (-1.0, 0.0, 1.0) for s in (1, 2)]
+    results = [(0, ORACLE_MODE, o) for o in (
+        outcome(True, 2.0), outcome(False, 1.0),   # -1: fastest once, but failed once
+        outcome(True, 3.0), outcome(True, 3.4),    # 0: always succeeds, mean 3.2
+        outcome(True, 2.9), outcome(True, 3.3),    # 1: always succeeds, mean 3.1
+    )]
+    (chosen,) = chosen_jobs([task], grid, results)
+    assert chosen.pinned == {name: 1.0}
+    assert chosen.stream == 0 and chosen.episode == 0
+
+
+def test_the_oracle_choice_on_the_arm_is_faster_than_stopping_at_every_waypoint():
+    setup = replace(SETUP, modes={**SETUP.modes, ORACLE_MODE: oracle_mode(SETUP.modes["refined"])})
+    grid = grid_jobs(TASKS, 3, streams=2)
+    chosen = chosen_jobs(TASKS, grid, run_parallel(setup, grid, LocalExecutor(1), "grid", False))
+    oracle = run_parallel(setup, chosen, LocalExecutor(1), "oracle", False)
+    stopping = run_parallel(setup, [EpisodeJob(t.episode, t.plan, "baseline") for t in TASKS], LocalExecutor(1), "b", False)
+    for (_, _, o), (_, _, b) in zip(oracle, stopping, strict=True):
+        assert o.success and b.success
+        assert o.duration_s < 0.95 * b.duration_s
+    again = run_parallel(setup, chosen, LocalExecutor(2), "oracle", False, batch=1)
+    assert [o.duration_s for _, _, o in again] == [o.duration_s for _, _, o in oracle]
