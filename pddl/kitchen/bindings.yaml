@@ -49,4 +49,4 @@ constrain:
       y: ["{t}.y - 0.25", "{t}.y + 0.1"]
       z: ["{t}.z", "{t}.z"]
 
-ignore: [holding, handempty]
+ignore: [holding, handempty, reaches]

@@ -11,6 +11,7 @@
     (spoton ?s - spot ?t - table)      ; spot ?s is on the top of table ?t
     (at ?c - cup ?s - spot)            ; cup ?c stands on spot ?s
     (clear ?s - spot)                  ; nothing stands on spot ?s
+    (reaches ?l - location ?s - spot)  ; the arm works on spot ?s from pose ?l
     (holding ?c - cup)                 ; the gripper holds cup ?c
     (handempty))                       ; the gripper is empty
 
@@ -21,10 +22,10 @@
 
   (:action pickup
     :parameters (?c - cup ?s - spot ?t - table ?l - location)
-    :precondition (and (robotat ?l) (near ?l ?t) (spoton ?s ?t) (at ?c ?s) (handempty))
+    :precondition (and (robotat ?l) (near ?l ?t) (reaches ?l ?s) (spoton ?s ?t) (at ?c ?s) (handempty))
     :effect (and (holding ?c) (clear ?s) (not (at ?c ?s)) (not (handempty))))
 
   (:action putdown
     :parameters (?c - cup ?s - spot ?t - table ?l - location)
-    :precondition (and (robotat ?l) (near ?l ?t) (spoton ?s ?t) (holding ?c) (clear ?s))
+    :precondition (and (robotat ?l) (near ?l ?t) (reaches ?l ?s) (spoton ?s ?t) (holding ?c) (clear ?s))
     :effect (and (at ?c ?s) (handempty) (not (holding ?c)) (not (clear ?s)))))

@@ -8,6 +8,7 @@
             cup1 - cup)
   (:init (robotat start) (handempty)
          (near base_a table_a) (near base_b table_b)
+         (reaches base_a spot_a1) (reaches base_b spot_b1)
          (spoton spot_a1 table_a) (spoton spot_b1 table_b)
          (at cup1 spot_a1) (clear spot_b1))
   (:goal (at cup1 spot_b1)))
