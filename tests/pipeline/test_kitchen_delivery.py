@@ -53,7 +53,8 @@ def test_two_cup_plan_delivers_both_cups(b21, belief):
     planned = plan_problem(KITCHEN / "domain.pddl", KITCHEN / "two_cups.pddl")
     parameters = {name: tuple(skill.parameter_names) for name, skill in skills.items()}
     plan = instantiate_plan(planned, load_bindings(KITCHEN / "bindings.yaml"), belief, parameters)
-    stands = {"base_a": _stand(belief, "table_a", ["cup1", "cup2"]), "base_b": _stand(belief, "table_b", ["spot_b1", "spot_b2"])}
+    stands = {f"base_{t}{i}": _stand(belief, f"table_{t}", [item]) for t, items in (("a", ["cup1", "cup2"]), ("b", ["spot_b1", "spot_b2"]))
+              for i, item in enumerate(items, start=1)}
     values = {name: stands[name.split(".")[0]][name.split(".")[1]] for name in plan.free_names}
     zero = {name: (lambda columns: np.zeros(len(next(iter(columns.values()))))) for name in skills}
 

@@ -71,27 +71,30 @@ def test_belief_changes_bound_values(soccer_plan, soccer_bindings):
 
 def test_kitchen_free_base_poses(kitchen_plan, kitchen_bindings):
     plan = instantiate(kitchen_plan, kitchen_bindings, KITCHEN_BELIEF, KITCHEN_SKILLS)
-    names = plan.free_names
-    base = [f"base_{t}.{a}" for t in "ab" for a in ("x", "y", "phi")]
-    assert sorted(names) == sorted(base)  # cups and delivery spots are bound by the belief
+    arm_steps = [s for s in plan.steps if s.skill in ("pick_up", "put_down")]
+    stands = [s.args[3] for s in arm_steps]  # (pickup ?c ?s ?t ?l): a stand pose of its own per cup and table
+    assert len(set(stands)) == len(stands)
+    base = [f"{stand}.{a}" for stand in stands for a in ("x", "y", "phi")]
+    assert sorted(plan.free_names) == sorted(base)  # cups and delivery spots are bound by the belief
     put = [s for s in plan.steps if s.skill == "put_down"][0]
     spot = put.args[1]
     assert (put.bound["obj_x"], put.bound["obj_y"]) == (KITCHEN_BELIEF[f"{spot}.x"], KITCHEN_BELIEF[f"{spot}.y"])
     free = {f.name: f for f in plan.free_parameters}
-    assert (free["base_a.x"].low, free["base_a.x"].high) == pytest.approx((1.2, 2.8))  # table_a.x -+ 0.8
-    assert (free["base_b.y"].low, free["base_b.y"].high) == pytest.approx((1.9, 2.4))  # table_b.y - 1.1 .. -0.6
+    go, pick, go_b, put = plan.steps[:4]
+    at_a, at_b = pick.args[3], put.args[3]
+    assert (free[f"{at_a}.x"].low, free[f"{at_a}.x"].high) == pytest.approx((1.2, 2.8))  # table_a.x -+ 0.8
+    assert (free[f"{at_b}.y"].low, free[f"{at_b}.y"].high) == pytest.approx((1.9, 2.4))  # table_b.y - 1.1 .. -0.6
     assert [s.skill for s in plan.steps] == [
         {"gotopose": "navigate", "pickup": "pick_up", "putdown": "put_down"}[a] for a in kitchen_plan.actions
     ]
-    go, pick, go_b, put = plan.steps[:4]
     tables = {"table_a_x": 2.0, "table_a_y": 1.0, "table_b_x": -1.0, "table_b_y": 3.0}  # the drive's context
     assert go.bound == {"x": 0, "y": 0, "phi": 0, "v": 0, **tables}
     assert go_b.bound == {"v": 0, **tables}  # near stops the base at a table
-    assert go.free == {"x_g": "base_a.x", "y_g": "base_a.y", "phi_g": "base_a.phi"}
-    assert pick.free == {"x": "base_a.x", "y": "base_a.y", "phi": "base_a.phi"}
+    assert go.free == {"x_g": f"{at_a}.x", "y_g": f"{at_a}.y", "phi_g": f"{at_a}.phi"}
+    assert pick.free == {"x": f"{at_a}.x", "y": f"{at_a}.y", "phi": f"{at_a}.phi"}
     cup = pick.args[0]  # pyperplan's tie-breaking (hash seed) decides which cup goes first
     assert pick.bound == {"obj_x": KITCHEN_BELIEF[f"{cup}.x"], "obj_y": KITCHEN_BELIEF[f"{cup}.y"], "obj_z": 0.75}
-    assert go_b.free["x"] == "base_a.x" and go_b.free["x_g"] == "base_b.x"
+    assert go_b.free["x"] == f"{at_a}.x" and go_b.free["x_g"] == f"{at_b}.x"
     spot = put.args[1]
     assert put.bound == {"obj_x": KITCHEN_BELIEF[f"{spot}.x"], "obj_y": KITCHEN_BELIEF[f"{spot}.y"], "obj_z": 0.75}
     x = np.array([(f.low + f.high) / 2 for f in plan.free_parameters])
