@@ -1,7 +1,8 @@
 # Kitchen scenario 2 (paper Sec. IV-A, Table III): the B21 brings two cups, one at a time.
-# Plan: (navigate -> pick_up -> navigate -> put_down) x 2. Free: where the base stands at each
-# table and its heading (pddl/kitchen/bindings.yaml). Greedy: each step optimised alone (its
-# stand pose still accepted by every later arm step there); refined: the whole remaining chain.
+# Plan: (navigate -> pick_up -> navigate -> put_down) x 2. Free: where the base stands, and its
+# heading, for each cup it picks up or puts down (four stand poses; pddl/kitchen/bindings.yaml).
+# Greedy: each step optimised alone (its stand pose still accepted by the arm step there);
+# refined: the whole remaining chain.
 # The drives go around the tables (navigate). Stand poses the arm skills' or the drive's
 # failure models reject are INVALID; the rest pay for their risk.
 name: kitchen_two_cups

@@ -23,6 +23,8 @@ world:
   arm_qddot_max_radps2: 1.0
   arm_rated_tool_m: [0.8, 0.0, 0.7]   # drives rated for the arm reaching 0.8 m at table height:
                                       # further out, base and shoulder accelerate slower
+  cup_sensing_sigma_m: 0.005         # pick_up reaches for the cup where it sees it (per-axis noise of a
+                                      # tabletop RGB-D localisation), not where the plan put it
   physics_hz: 60.0
   control_hz: 20.0
 navigation:             # the kitchen's path planner: the navigate skill's and its feature space's

@@ -121,6 +121,7 @@ class KitchenWorld(SimWorld):
         cup_height_m: float = 0.11,
         cup_mass_kg: float = 0.25,
         grasp_height_m: float = 0.075,
+        cup_sensing_sigma_m: float = 0.005,
         noise: Mapping[str, Any] | BaseNoise | None = None,
         arm_noise: ArmNoise | None = None,
         physics_hz: float = 60.0,
@@ -140,6 +141,7 @@ class KitchenWorld(SimWorld):
         self.room_width_m = float(room_width_m)
         self.geometry = geometry or B21Geometry()
         self.noise = BaseNoise.from_config(noise) if noise is not None else KITCHEN_BASE_NOISE
+        self.cup_sensing_sigma_m = float(cup_sensing_sigma_m)
         self.arm_noise = arm_noise if arm_noise is not None else ArmNoise()
         self.limits = DriveLimits(v_max_mps, a_max_mps2, omega_max_radps, alpha_max_radps2)
         self.actuator = DiffDriveActuator(self.limits, self.noise)
@@ -318,6 +320,11 @@ class KitchenWorld(SimWorld):
         self.actuator.reset(v)
         if before is not None:
             self._restore_held(before)
+
+    def sense_cup(self, name: str, rng: np.random.Generator) -> np.ndarray:
+        """Where the robot sees the cup's bottom centre on the table top (x, y), with sensing
+        noise of ``cup_sensing_sigma_m`` per axis."""
+        return self.cup_bottom(name)[:2] + rng.normal(0.0, self.cup_sensing_sigma_m, 2)
 
     def sense_robot(self, rng: np.random.Generator) -> RobotState:
         """The base state as the controller observes it (sensing noise)."""

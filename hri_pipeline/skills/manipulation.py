@@ -263,7 +263,9 @@ class Reach(_ManipulationSkill):
 
 
 class PickUp(_ManipulationSkill):
-    """Reach, approach, grasp, lift and carry the cup standing at (obj_x, obj_y, obj_z)."""
+    """Reach, approach, grasp, lift and carry the cup standing at (obj_x, obj_y, obj_z): the
+    cup nearest that point, reached where the robot sees it (a neighbouring reach may have
+    nudged it)."""
 
     name = "pick_up"
 
@@ -271,7 +273,8 @@ class PickUp(_ManipulationSkill):
         if world.held_cup is not None:
             return FAILURE_GRASP_MISSED
         cup = world.nearest_cup(np.array((params["obj_x"], params["obj_y"], params["obj_z"])))
-        g = approach_geometry(world, params, rng)
+        seen_x, seen_y = world.sense_cup(cup, rng)  # reach for the cup where it is seen, not where the
+        g = approach_geometry(world, {**params, "obj_x": seen_x, "obj_y": seen_y}, rng)  # plan put it
         for target in (g.offset(up_m=self.approach_m), g.offset()):
             failure = self.arm.move_tool(world, target, g.yaw_rad, rng)
             if failure is not None:

@@ -152,3 +152,18 @@ def test_same_rng_same_outcome_whatever_ran_before(world, skill):
     second = run()
     assert first.success
     assert first == second
+
+
+def test_pick_up_reaches_for_a_nudged_cup_where_it_sees_it(world):
+    """A neighbouring reach may push a cup a few cm from where the plan puts it (the second cup
+    of kitchen_two_cups): pick_up grasps it where it is seen, further off the planned point
+    than the gripper's 2.5 cm grasp tolerance."""
+    p = params(world, *REACHABLE[0])
+    cup = world.cup_names[0]
+    for seed, (dx, dy) in enumerate(((0.04, 0.0), (0.0, 0.045), (-0.035, -0.02))):
+        PickUp().reset_to(world, p)
+        world.place_cup(cup, p["obj_x"] + dx, p["obj_y"] + dy, p["obj_z"])
+        seen = world.sense_cup(cup, np.random.default_rng(seed))
+        assert np.hypot(seen[0] - p["obj_x"] - dx, seen[1] - p["obj_y"] - dy) < 0.02  # 5 mm per axis
+        outcome = PickUp().execute(world, p, np.random.default_rng(seed))
+        assert outcome.success and world.held_cup == cup, (dx, dy, outcome)
