@@ -52,6 +52,24 @@ def test_action_models_run_then_reuse(tmp_path, tracking_overrides, capsys):
     assert "IF" in text and "THEN" in text and "[n=" in text
 
 
+def test_real_robot_proxy_is_labelled_as_a_proxy_beside_the_real_rows(tmp_path, tracking_overrides, capsys):
+    overrides = tracking_overrides + [
+        "robot=pioneer_real",
+        "scenario=action_models",
+        "scenario.actions=[goto_pose]",
+        "scenario.failure_models=false",
+        "robot.actions.goto_pose.n_train=16",
+        "collection.chunk_size=8",
+        "workers=1",
+    ]
+    assert main(compose_config(overrides)) == 0
+    out = capsys.readouterr().out
+    assert "Table I (pioneer_real, simulated proxy of the real Pioneer (not a real-robot result))" in out
+    _, table = scenario_table(tmp_path, "action_models", "tables/table_I.csv")
+    assert table["robot"].tolist() == ["pioneer_real"]
+    assert table[["paper_n", "paper_mae_s"]].values.tolist() == [[290, 0.32]]  # the paper's real-robot row
+
+
 def test_collection_stops_once_the_test_error_is_stable(tmp_path, tracking_overrides, capsys):
     overrides = tracking_overrides + [
         "robot=powercube",

@@ -10,6 +10,7 @@ defaults:
   - _self_
 
 name: pioneer
+label: simulated
 world:
   _target_: hri_pipeline.sim.soccer.SoccerWorld
   v_max_mps: 1.0

@@ -66,6 +66,8 @@ class RunContext:
     collection: CollectionSettings
     tracker: Tracker
     allow_training: bool = True
+    robot_label: str = "simulated"
+    """How the robot's figures are labelled (``robot.label``), e.g. as a simulated proxy."""
 
     def action(self, name: str) -> ActionSpec:
         if name not in self.actions:

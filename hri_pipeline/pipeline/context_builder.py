@@ -77,6 +77,7 @@ def build_context(cfg: DictConfig, scenario: Any) -> RunContext:
             reuse=str(cfg.collection.reuse),
         ),
         tracker=Tracker(str(tracking.tracking_uri), str(tracking.experiment), str(tracking.artifact_root)),
+        robot_label=str(cfg.robot.get("label", "simulated")),
     )
 
 

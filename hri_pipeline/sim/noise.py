@@ -1,4 +1,5 @@
-"""Noise model of a real Pioneer I base: actuation noise, wheel slip, latency, sensing noise.
+"""Noise model of a real Pioneer I base: actuation noise, wheel slip, latency, sensing noise,
+and (``PoseSensor``) sensing latency and a drifting localisation error.
 
 Every random draw comes from the ``numpy.random.Generator`` passed in by the caller, so a
 seeded episode is reproducible. ``enabled=False`` gives an ideal, deterministic robot that
@@ -7,6 +8,7 @@ never touches the generator.
 
 from __future__ import annotations
 
+from collections import deque
 from dataclasses import dataclass, fields, replace
 from typing import Any, Mapping
 
@@ -21,7 +23,10 @@ class BaseNoise:
     slip is the fraction of the wheel speed that is lost, an AR(1) process per control tick
     (mean ``slip_mean``, stationary std ``slip_std``, lag-1 correlation ``slip_corr``).
     ``latency_ticks`` delays every command by whole control ticks. Sensing noise is white
-    Gaussian on the pose and speed the controller sees.
+    Gaussian on the pose and speed the controller sees; on top of it, the pose may be
+    ``sensing_latency_ticks`` control ticks old and offset by a localisation error that drifts
+    (an AR(1) process per axis and control tick: stationary std ``localisation_drift_std_m``,
+    lag-1 correlation ``localisation_drift_corr``). Both are off by default.
     """
 
     enabled: bool = True
@@ -35,10 +40,15 @@ class BaseNoise:
     position_std_m: float = 0.01
     heading_std_rad: float = 0.01
     speed_std_mps: float = 0.01
+    sensing_latency_ticks: int = 0
+    localisation_drift_std_m: float = 0.0
+    localisation_drift_corr: float = 0.98
 
     def __post_init__(self) -> None:
-        if self.latency_ticks < 0:
-            raise ValueError("latency_ticks must be >= 0")
+        if self.latency_ticks < 0 or self.sensing_latency_ticks < 0:
+            raise ValueError("latency_ticks and sensing_latency_ticks must be >= 0")
+        if not 0.0 <= self.localisation_drift_corr < 1.0:
+            raise ValueError("localisation_drift_corr must be in [0, 1)")
         if not 0.0 <= self.slip_corr < 1.0:
             raise ValueError("slip_corr must be in [0, 1)")
 
@@ -101,3 +111,40 @@ class BaseNoise:
             float(phi_rad + self.heading_std_rad * e[2]),
             float(v_mps + self.speed_std_mps * e[3]),
         )
+
+
+class PoseSensor:
+    """What the controller sees of the base pose: the true state ``sensing_latency_ticks``
+    control ticks ago, offset by the drifting localisation error, plus white sensing noise.
+    ``record`` the true state every control tick; ``reset`` when the base is placed."""
+
+    def __init__(self, noise: BaseNoise) -> None:
+        self.noise = noise
+        self.latency = noise.sensing_latency_ticks if noise.enabled else 0
+        self.drifts = noise.enabled and noise.localisation_drift_std_m > 0.0
+        self._history: deque[tuple[float, float, float, float]] = deque(maxlen=self.latency + 1)
+        self.drift = np.zeros(2)
+
+    def reset(self) -> None:
+        self._history.clear()
+
+    def begin_episode(self, rng: np.random.Generator) -> None:
+        """Draw the episode's initial localisation error (from its stationary distribution)."""
+        if self.drifts:
+            self.drift = self.noise.localisation_drift_std_m * rng.standard_normal(2)
+
+    def record(self, state: tuple[float, float, float, float], rng: np.random.Generator) -> None:
+        """One control tick passed at true ``state`` (x, y, phi, v): remember it, drift the error."""
+        if self.latency:
+            self._history.append(state)
+        if self.drifts:
+            corr, std = self.noise.localisation_drift_corr, self.noise.localisation_drift_std_m
+            self.drift = corr * self.drift + std * np.sqrt(1.0 - corr**2) * rng.standard_normal(2)
+
+    def sense(self, now: tuple[float, float, float, float], rng: np.random.Generator) -> tuple[float, float, float, float]:
+        """The observed (x, y, phi, v), ``now`` being the true state."""
+        x, y, phi, v = self._history[0] if self.latency and len(self._history) == self._history.maxlen else now
+        if self.drifts:
+            x, y = x + float(self.drift[0]), y + float(self.drift[1])
+        return self.noise.perturb_observation(x, y, phi, v, rng)
+

@@ -18,7 +18,7 @@ import numpy as np
 import pybullet as p
 
 from hri_pipeline.sim.diff_drive import DiffDriveActuator, DriveLimits, drive_base, yaw_of
-from hri_pipeline.sim.noise import BaseNoise
+from hri_pipeline.sim.noise import BaseNoise, PoseSensor
 from hri_pipeline.sim.world import SimWorld
 
 
@@ -84,6 +84,7 @@ class SoccerWorld(SimWorld):
         self.noise = BaseNoise.from_config(noise)
         self.limits = DriveLimits(v_max_mps, a_max_mps2, omega_max_radps, alpha_max_radps2)
         self.actuator = DiffDriveActuator(self.limits, self.noise)
+        self.sensor = PoseSensor(self.noise)
         self._base_z_m = 0.5 * self.CHASSIS_HEIGHT_M
 
         c = self.client
@@ -167,6 +168,7 @@ class SoccerWorld(SimWorld):
         self.detach_ball()
         self.restore_baseline()
         self.actuator.reset(0.0)
+        self.sensor.reset()
 
     # -- robot -----------------------------------------------------------------------------
     def robot_state(self) -> RobotState:
@@ -184,15 +186,18 @@ class SoccerWorld(SimWorld):
             (v * math.cos(phi), v * math.sin(phi), 0.0),
         )
         self.actuator.reset(v)
+        self.sensor.reset()
 
     def sense_robot(self, rng: np.random.Generator) -> RobotState:
-        """The state as the controller observes it (sensing noise)."""
+        """The state as the controller observes it (sensing noise; latency and localisation
+        drift where the noise model has them)."""
         s = self.robot_state()
-        return RobotState(*self.noise.perturb_observation(s.x, s.y, s.phi, s.v, rng))
+        return RobotState(*self.sensor.sense((s.x, s.y, s.phi, s.v), rng))
 
     def begin_episode(self, rng: np.random.Generator) -> None:
         """Draw per-episode noise state; call at the start of each skill execution."""
         self.actuator.begin_episode(rng)
+        self.sensor.begin_episode(rng)
 
     def drive(
         self, v_mps: float, omega_radps: float, rng: np.random.Generator, watch_ball: bool = False
@@ -200,7 +205,11 @@ class SoccerWorld(SimWorld):
         """Command (v, omega) for one control period; return whether robot and ball touched
         during it (only checked when ``watch_ball``)."""
         contact = self._robot_touches_ball if watch_ball else None
-        return drive_base(self, self.robot_id, self.actuator, v_mps, omega_radps, rng, contact)
+        touched = drive_base(self, self.robot_id, self.actuator, v_mps, omega_radps, rng, contact)
+        if self.sensor.latency or self.sensor.drifts:
+            s = self.robot_state()
+            self.sensor.record((s.x, s.y, s.phi, s.v), rng)
+        return touched
 
     def _robot_touches_ball(self) -> bool:
         return self.in_contact(self.robot_id, self.ball_id)

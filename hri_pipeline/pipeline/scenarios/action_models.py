@@ -66,7 +66,7 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
         if "report" in stages:
             table = table_one(ctx, models)
             ctx.tracker.log_table(table, "tables/table_I.csv")
-            print(f"\nTable I ({ctx.robot}, simulated):")
+            print(f"\nTable I ({ctx.robot}, {ctx.robot_label}):")
             print(table.to_string(index=False))
         if ctx.scenario_settings.failure_models:
             _failure_models(ctx)
@@ -87,4 +87,4 @@ def _failure_models(ctx: RunContext) -> None:
     if rows:
         table = pd.DataFrame(rows)
         ctx.tracker.log_table(table, "tables/failure_models.csv")
-        print(f"\nFailure models ({ctx.robot}, simulated):\n{table.to_string(index=False)}")
+        print(f"\nFailure models ({ctx.robot}, {ctx.robot_label}):\n{table.to_string(index=False)}")
