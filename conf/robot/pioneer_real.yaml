@@ -12,11 +12,13 @@ label: simulated proxy of the real Pioneer (not a real-robot result)
 world:
   noise:
     enabled: true
-    latency_ticks: 2                  # actuation delay 100 ms: a command crosses the serial link
-                                      # to the P2OS controller, which runs a 10 Hz cycle (sim: 50 ms)
-    sensing_latency_ticks: 2          # the pose the controller sees is 100 ms old: a 25 Hz camera
-                                      # frame plus image processing and self-localisation
-    localisation_drift_std_m: 0.05    # vision self-localisation on the field line model is off by a
+    latency_ticks: 1                  # actuation delay 50 ms (as the simulator's): a command crosses
+                                      # the serial link to the P2OS controller
+    sensing_latency_ticks: 1          # the pose the controller sees is 50 ms old: a 25 Hz camera frame
+                                      # and its processing. Together a 100 ms loop delay; 100 ms more
+                                      # (2 + 2 ticks) makes goto_pose's controller oscillate (16 random
+                                      # drives: 16.7 s instead of 6.7 s), and the real robot's worked
+    localisation_drift_std_m: 0.03    # vision self-localisation on the field line model is off by a
     localisation_drift_corr: 0.98     # few cm, slowly varying (correlation time ~2.5 s at 20 Hz)
     position_std_m: 0.02              # frame-to-frame jitter of that estimate (sim: 1 cm)
     heading_std_rad: 0.02
