@@ -15,7 +15,7 @@ from typing import Callable, Protocol, Sequence
 
 import numpy as np
 
-from hri_pipeline.sim.noise import BaseNoise
+from hri_pipeline.sim.noise import BaseNoise, PoseSensor
 
 
 @dataclass(frozen=True)
@@ -85,6 +85,14 @@ def yaw_of(quaternion_xyzw: Sequence[float]) -> float:
     return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
 
 
+def planar_state(client: object, body_id: int) -> tuple[float, float, float, float]:
+    """A base's true (x, y, heading, forward speed)."""
+    pos, orn = client.getBasePositionAndOrientation(body_id)  # type: ignore[attr-defined]
+    lin, _ = client.getBaseVelocity(body_id)  # type: ignore[attr-defined]
+    phi = yaw_of(orn)
+    return pos[0], pos[1], phi, lin[0] * math.cos(phi) + lin[1] * math.sin(phi)
+
+
 class DrivenWorld(Protocol):
     """What ``drive_base`` needs of a world (``SimWorld`` has all of it)."""
 
@@ -105,10 +113,12 @@ def drive_base(
     omega_radps: float,
     rng: np.random.Generator,
     contact: Callable[[], bool] | None = None,
+    sensor: PoseSensor | None = None,
 ) -> bool:
     """Command (v, omega) for one control period and drive ``body_id`` through it: at every
     physics substep the actuator's body velocity is set along the body's current heading (a
-    base driven by ``resetBaseVelocity`` must be set every substep, or it skids).
+    base driven by ``resetBaseVelocity`` must be set every substep, or it skids). The period
+    then passes for ``sensor`` (its latency and localisation drift).
 
     ``contact`` (optional) is queried after each substep until it first returns True; the
     return value is whether it did during this period (False without a check)."""
@@ -123,4 +133,6 @@ def drive_base(
         world.step_physics()
         if contact is not None and not touched:
             touched = contact()
+    if sensor is not None and sensor.active:
+        sensor.record(planar_state(c, body_id), rng)
     return touched

@@ -36,8 +36,8 @@ from hri_pipeline.sim.b21 import (
     joint_index_map,
     load_b21,
 )
-from hri_pipeline.sim.diff_drive import DiffDriveActuator, DriveLimits, drive_base
-from hri_pipeline.sim.noise import BaseNoise
+from hri_pipeline.sim.diff_drive import DiffDriveActuator, DriveLimits, drive_base, planar_state
+from hri_pipeline.sim.noise import BaseNoise, PoseSensor
 from hri_pipeline.sim.soccer import RobotState
 from hri_pipeline.sim.world import SimWorld
 
@@ -74,11 +74,6 @@ def _box_top_m(shape_data: Sequence[Any]) -> float:
     if geom != p.GEOM_BOX:
         raise ValueError("expected a table made of one box")
     return float(pos[2] + 0.5 * dims[2])
-
-
-def _yaw_of(q: Sequence[float]) -> float:
-    x, y, z, w = q
-    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
 
 
 class KitchenWorld(SimWorld):
@@ -145,6 +140,7 @@ class KitchenWorld(SimWorld):
         self.arm_noise = arm_noise if arm_noise is not None else ArmNoise()
         self.limits = DriveLimits(v_max_mps, a_max_mps2, omega_max_radps, alpha_max_radps2)
         self.actuator = DiffDriveActuator(self.limits, self.noise)
+        self.sensor = PoseSensor(self.noise)
         self.cup_radius_m = float(cup_radius_m)
         self.cup_height_m = float(cup_height_m)
         self.grasp_height_m = float(grasp_height_m)
@@ -215,6 +211,7 @@ class KitchenWorld(SimWorld):
         self._drop_contact_caches()
         self.restore_baseline()
         self.actuator.reset(0.0)
+        self.sensor.reset()
         self._gain = self.arm_position_gain
         self._servo(self.rest_q_rad, (0.0,) * 6, self._gain)
 
@@ -259,6 +256,7 @@ class KitchenWorld(SimWorld):
     def begin_episode(self, rng: np.random.Generator) -> None:
         """Draw the per-episode noise state (wheel slip, arm servo stiffness)."""
         self.actuator.begin_episode(rng)
+        self.sensor.begin_episode(rng)
         n = self.arm_noise
         if n.enabled:
             factor = 1.0 + n.gain_rel_std * float(rng.standard_normal())
@@ -305,10 +303,7 @@ class KitchenWorld(SimWorld):
     # -- base (the MobileBaseWorld interface that goto_pose drives) ------------------------
     def robot_state(self) -> RobotState:
         """True state of the base centre."""
-        pos, orn = self.client.getBasePositionAndOrientation(self.robot_id)
-        lin, _ = self.client.getBaseVelocity(self.robot_id)
-        phi = _yaw_of(orn)
-        return RobotState(pos[0], pos[1], phi, lin[0] * math.cos(phi) + lin[1] * math.sin(phi))
+        return RobotState(*planar_state(self.client, self.robot_id))
 
     def set_robot_state(self, x: float, y: float, phi: float, v: float = 0.0) -> None:
         """Place the base centre at (x, y) heading ``phi`` moving forward at ``v`` (a held cup
@@ -318,6 +313,7 @@ class KitchenWorld(SimWorld):
             self.robot_id, (x, y, 0.5 * self.geometry.base_height_m), _yaw_quaternion(phi), (v * math.cos(phi), v * math.sin(phi), 0.0)
         )
         self.actuator.reset(v)
+        self.sensor.reset()
         if before is not None:
             self._restore_held(before)
 
@@ -327,9 +323,10 @@ class KitchenWorld(SimWorld):
         return self.cup_bottom(name)[:2] + rng.normal(0.0, self.cup_sensing_sigma_m, 2)
 
     def sense_robot(self, rng: np.random.Generator) -> RobotState:
-        """The base state as the controller observes it (sensing noise)."""
+        """The base state as the controller observes it (sensing noise; latency and localisation
+        drift where the noise model has them)."""
         s = self.robot_state()
-        return RobotState(*self.noise.perturb_observation(s.x, s.y, s.phi, s.v, rng))
+        return RobotState(*self.sensor.sense((s.x, s.y, s.phi, s.v), rng))
 
     def drive(
         self, v_mps: float, omega_radps: float, rng: np.random.Generator, watch_ball: bool = False
@@ -338,7 +335,7 @@ class KitchenWorld(SimWorld):
         the robot touched a table during it (only checked when ``watch_ball``: the protocol's
         name for "watch for contacts"; the kitchen has no ball)."""
         contact = self.robot_touches_table if watch_ball else None
-        return drive_base(self, self.robot_id, self.actuator, v_mps, omega_radps, rng, contact)
+        return drive_base(self, self.robot_id, self.actuator, v_mps, omega_radps, rng, contact, self.sensor)
 
     def robot_touches_table(self) -> bool:
         return any(self.in_contact(self.robot_id, t) for t in self.table_ids.values())

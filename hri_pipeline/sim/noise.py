@@ -125,6 +125,11 @@ class PoseSensor:
         self._history: deque[tuple[float, float, float, float]] = deque(maxlen=self.latency + 1)
         self.drift = np.zeros(2)
 
+    @property
+    def active(self) -> bool:
+        """Whether control ticks matter to it (latency or drift): else ``record`` is a no-op."""
+        return bool(self.latency) or self.drifts
+
     def reset(self) -> None:
         self._history.clear()
 
@@ -147,4 +152,3 @@ class PoseSensor:
         if self.drifts:
             x, y = x + float(self.drift[0]), y + float(self.drift[1])
         return self.noise.perturb_observation(x, y, phi, v, rng)
-

@@ -17,7 +17,7 @@ from typing import Any, Mapping
 import numpy as np
 import pybullet as p
 
-from hri_pipeline.sim.diff_drive import DiffDriveActuator, DriveLimits, drive_base, yaw_of
+from hri_pipeline.sim.diff_drive import DiffDriveActuator, DriveLimits, drive_base, planar_state
 from hri_pipeline.sim.noise import BaseNoise, PoseSensor
 from hri_pipeline.sim.world import SimWorld
 
@@ -173,11 +173,7 @@ class SoccerWorld(SimWorld):
     # -- robot -----------------------------------------------------------------------------
     def robot_state(self) -> RobotState:
         """True state of the robot centre."""
-        pos, orn = self.client.getBasePositionAndOrientation(self.robot_id)
-        lin, _ = self.client.getBaseVelocity(self.robot_id)
-        phi = yaw_of(orn)
-        v = lin[0] * math.cos(phi) + lin[1] * math.sin(phi)
-        return RobotState(pos[0], pos[1], phi, v)
+        return RobotState(*planar_state(self.client, self.robot_id))
 
     def set_robot_state(self, x: float, y: float, phi: float, v: float = 0.0) -> None:
         """Place the robot centre at (x, y) heading ``phi`` moving forward at ``v``."""
@@ -205,11 +201,7 @@ class SoccerWorld(SimWorld):
         """Command (v, omega) for one control period; return whether robot and ball touched
         during it (only checked when ``watch_ball``)."""
         contact = self._robot_touches_ball if watch_ball else None
-        touched = drive_base(self, self.robot_id, self.actuator, v_mps, omega_radps, rng, contact)
-        if self.sensor.latency or self.sensor.drifts:
-            s = self.robot_state()
-            self.sensor.record((s.x, s.y, s.phi, s.v), rng)
-        return touched
+        return drive_base(self, self.robot_id, self.actuator, v_mps, omega_radps, rng, contact, self.sensor)
 
     def _robot_touches_ball(self) -> bool:
         return self.in_contact(self.robot_id, self.ball_id)
