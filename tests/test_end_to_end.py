@@ -15,16 +15,14 @@ def scenario_table(tmp_path, scenario, artifact):
     return run, pd.read_csv(client.download_artifacts(run.info.run_id, artifact, str(tmp_path / scenario)))
 
 
+def goto_pose_table_one(robot: str, workers: int) -> list[str]:
+    """Overrides of a small action_models run: goto_pose's duration model alone, 16 episodes."""
+    return [f"robot={robot}", "scenario=action_models", "scenario.actions=[goto_pose]", "scenario.failure_models=false",
+            "robot.actions.goto_pose.n_train=16", "collection.chunk_size=8", f"workers={workers}"]
+
+
 def test_action_models_run_then_reuse(tmp_path, tracking_overrides, capsys):
-    overrides = tracking_overrides + [
-        "robot=pioneer",
-        "scenario=action_models",
-        "scenario.actions=[goto_pose]",
-        "scenario.failure_models=false",
-        "robot.actions.goto_pose.n_train=16",
-        "collection.chunk_size=8",
-        "workers=2",
-    ]
+    overrides = tracking_overrides + goto_pose_table_one("pioneer", workers=2)
     assert main(compose_config(overrides)) == 0
     first = capsys.readouterr().out
     assert "Table I" in first and "goto_pose" in first
@@ -53,16 +51,7 @@ def test_action_models_run_then_reuse(tmp_path, tracking_overrides, capsys):
 
 
 def test_real_robot_proxy_is_labelled_as_a_proxy_beside_the_real_rows(tmp_path, tracking_overrides, capsys):
-    overrides = tracking_overrides + [
-        "robot=pioneer_real",
-        "scenario=action_models",
-        "scenario.actions=[goto_pose]",
-        "scenario.failure_models=false",
-        "robot.actions.goto_pose.n_train=16",
-        "collection.chunk_size=8",
-        "workers=1",
-    ]
-    assert main(compose_config(overrides)) == 0
+    assert main(compose_config(tracking_overrides + goto_pose_table_one("pioneer_real", workers=1))) == 0
     out = capsys.readouterr().out
     assert "Table I (pioneer_real, simulated proxy of the real Pioneer (not a real-robot result))" in out
     _, table = scenario_table(tmp_path, "action_models", "tables/table_I.csv")

@@ -53,9 +53,9 @@ def chosen_jobs(tasks: Sequence[EpisodeTask], grid: Sequence[EpisodeJob],
                 results: Sequence[tuple[int, str, ChainOutcome]]) -> list[EpisodeJob]:
     """Per task, its grid point with the most successes and then the lowest mean successful
     time (``results``: one per ``grid`` job, in order), pinned on the episode's own stream."""
-    runs: dict[tuple[int, tuple[tuple[str, float], ...]], list[ChainOutcome]] = defaultdict(list)
+    runs: dict[int, dict[tuple[tuple[str, float], ...], list[ChainOutcome]]] = defaultdict(lambda: defaultdict(list))
     for job, (_, _, outcome) in zip(grid, results, strict=True):
-        runs[job.episode, tuple(job.pinned.items())].append(outcome)
+        runs[job.episode][tuple(job.pinned.items())].append(outcome)
 
     def score(outcomes: list[ChainOutcome]) -> tuple[int, float]:
         times = [o.duration_s for o in outcomes if o.success]
@@ -63,8 +63,8 @@ def chosen_jobs(tasks: Sequence[EpisodeTask], grid: Sequence[EpisodeJob],
 
     jobs = []
     for task in tasks:
-        points = {point: score(o) for (episode, point), o in runs.items() if episode == task.episode}
-        best = max(points, key=points.__getitem__)
+        points = runs[task.episode]
+        best = max(points, key=lambda point: score(points[point]))
         jobs.append(EpisodeJob(task.episode, task.plan, ORACLE_MODE, dict(best), task.setup, task.belief))
     return jobs
 
