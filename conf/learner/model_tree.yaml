@@ -8,3 +8,5 @@ pruning: true
 smoothing: true
 smoothing_k: 15.0
 clip_to_leaf_range: true       # a leaf predicts within the durations it was fitted on (not M5: see models/model_tree.py)
+outside_leaf_box: pessimistic  # a row outside its leaf's training inputs: the larger of its leaf's and the nearest ancestor's prediction that holds it (not M5)
+box_margin: 0.05

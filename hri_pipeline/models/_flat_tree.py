@@ -4,7 +4,11 @@ Node ``i`` is a leaf when ``left[i] == -1``. Rows go left when ``X[:, feature[i]
 threshold[i]``. ``node_coef``/``node_intercept`` hold each node's own (unsmoothed) linear
 model; ``coef``/``intercept`` hold the model that predicts at each leaf (smoothed or not), and
 ``y_low``/``y_high`` (optional) the range of training targets reaching each node, within which
-a leaf's prediction is kept.
+a leaf's prediction is kept, and ``x_low``/``x_high`` (optional) the box of training inputs
+reaching each node: a row farther than ``x_tolerance`` outside its leaf's box is predicted by
+the nearest ancestor whose box holds it (``outside_box="ancestor"``) or by the larger of that
+ancestor's and its leaf's predictions (``"pessimistic"``), so that no leaf extrapolates its
+linear model far beyond the rows it was fitted on.
 Traversal is vectorised: all rows advance one level per step, leaves point to themselves.
 """
 
@@ -35,6 +39,10 @@ class FlatTree:
     intercept: np.ndarray  # (n_nodes,)
     y_low: np.ndarray | None = None  # (n_nodes,) smallest training target at the node (None: no clipping)
     y_high: np.ndarray | None = None  # (n_nodes,) largest
+    x_low: np.ndarray | None = None  # (n_nodes, n_features) smallest training input (None: leaves always predict)
+    x_high: np.ndarray | None = None  # (n_nodes, n_features) largest
+    x_tolerance: np.ndarray | None = None  # (n_features,) how far outside a box a row may lie
+    outside_box: str = "ancestor"  # "ancestor" or "pessimistic" (see the module docstring)
 
     def __getstate__(self) -> dict:
         """Pickle the arrays only, not the traversal caches (models stay loadable by code
@@ -95,21 +103,43 @@ class FlatTree:
             out[start : start + _CHUNK_ROWS] = _descend(X[start : start + _CHUNK_ROWS], arrays, depth)
         return out
 
+    def predicting_node(self, rows: np.ndarray, node: np.ndarray) -> np.ndarray:
+        """The node whose model predicts each row: its leaf ``node``, or (with boxes) the
+        nearest ancestor whose training-input box holds the row within ``x_tolerance``."""
+        if self.x_low is None:
+            return node
+        for _ in range(self.max_depth):
+            outside = ((rows < self.x_low[node] - self.x_tolerance) | (rows > self.x_high[node] + self.x_tolerance)).any(axis=1)
+            climb = outside & (node > 0)
+            if not climb.any():
+                break
+            node = np.where(climb, self.parent[node], node)
+        return node
+
     def predict(self, X: np.ndarray) -> np.ndarray:
-        """Tree traversal plus one dot product with the reached leaf's model, clipped into
-        the leaf's training-target range when the tree has one."""
+        """Tree traversal plus one dot product with the predicting node's model (see
+        ``predicting_node`` and ``outside_box``), clipped into its training-target range when
+        the tree has one."""
         X = np.ascontiguousarray(X, dtype=np.float64)
         out = np.empty(X.shape[0], dtype=np.float64)
         arrays = self._traversal_arrays
         depth = self.max_depth
         for start in range(0, X.shape[0], _CHUNK_ROWS):
             rows = X[start : start + _CHUNK_ROWS]
-            node = _descend(rows, arrays, depth)
-            predicted = np.einsum("ij,ij->i", rows, self.coef[node]) + self.intercept[node]
-            if self.y_low is not None:
-                predicted = np.clip(predicted, self.y_low[node], self.y_high[node])
+            leaf = _descend(rows, arrays, depth)
+            node = self.predicting_node(rows, leaf)
+            predicted = self._node_predictions(rows, node)
+            if self.outside_box == "pessimistic" and (node != leaf).any():
+                predicted = np.maximum(predicted, self._node_predictions(rows, leaf))
             out[start : start + _CHUNK_ROWS] = predicted
         return out
+
+    def _node_predictions(self, rows: np.ndarray, node: np.ndarray) -> np.ndarray:
+        """Each row by the linear model of its ``node``, clipped into the node's target range."""
+        predicted = np.einsum("ij,ij->i", rows, self.coef[node]) + self.intercept[node]
+        if self.y_low is not None:
+            predicted = np.clip(predicted, self.y_low[node], self.y_high[node])
+        return predicted
 
 
 def _descend(rows: np.ndarray, arrays: tuple[np.ndarray, ...], depth: int) -> np.ndarray:

@@ -72,12 +72,13 @@ def install_models(tree: GrownTree, X: np.ndarray, y: np.ndarray, opts: ModelOpt
         else:
             referenced[node] = candidates | fit.used
             abs_error[node], n_params[node] = sub_error, sub_params
-    return _compact(tree, is_leaf, fits, p, y)
+    return _compact(tree, is_leaf, fits, X, y)
 
 
-def _compact(tree: GrownTree, is_leaf: np.ndarray, fits: list[LinearFit | None], p: int, y: np.ndarray) -> FlatTree:
+def _compact(tree: GrownTree, is_leaf: np.ndarray, fits: list[LinearFit | None], X: np.ndarray, y: np.ndarray) -> FlatTree:
     """Keep the nodes reachable through non-leaves, renumbered in depth-first preorder, with
-    each node's training-target range."""
+    each node's training-target range and training-input box."""
+    p = X.shape[1]
     order: list[int] = []
     stack = [0]
     while stack:
@@ -109,24 +110,27 @@ def _compact(tree: GrownTree, is_leaf: np.ndarray, fits: list[LinearFit | None],
         intercept=node_intercept.copy(),
         y_low=np.asarray([y[tree.rows[node]].min() for node in old]),
         y_high=np.asarray([y[tree.rows[node]].max() for node in old]),
+        x_low=np.stack([X[tree.rows[node]].min(axis=0) for node in old]),
+        x_high=np.stack([X[tree.rows[node]].max(axis=0) for node in old]),
     )
 
 
 def fold_smoothing(tree: FlatTree, k: float) -> FlatTree:
-    """Fold M5 smoothing into one linear model per leaf.
+    """Fold M5 smoothing into one linear model per node (leaves predict; an inner node
+    predicts for rows outside its children's boxes, see ``FlatTree.predict``).
 
     M5 smooths a prediction on its way up: at each step p <- (n p + k q) / (n + k), with n
     the training rows of the node below and q the model of the node above. Every step is
-    linear in (coef, intercept), so applying it to the leaf's model gives the same result.
+    linear in (coef, intercept), so applying it to the node's model gives the same result.
     """
     coef, intercept = tree.coef.copy(), tree.intercept.copy()
-    for leaf in tree.leaves():
-        c, b = tree.node_coef[leaf].copy(), float(tree.node_intercept[leaf])
-        node = int(leaf)
+    for start in range(tree.n_nodes):
+        c, b = tree.node_coef[start].copy(), float(tree.node_intercept[start])
+        node = start
         while tree.parent[node] >= 0:
             up, n = int(tree.parent[node]), float(tree.n_samples[node])
             c = (n * c + k * tree.node_coef[up]) / (n + k)
             b = (n * b + k * tree.node_intercept[up]) / (n + k)
             node = up
-        coef[leaf], intercept[leaf] = c, b
+        coef[start], intercept[start] = c, b
     return replace(tree, coef=coef, intercept=intercept)

@@ -26,6 +26,7 @@ from ._rules import tree_rules
 
 _MODEL_FEATURES = ("subtree", "all")
 _SPLIT_CRITERIA = ("sdr", "residual_sdr", "best_linear")
+_OUTSIDE_LEAF_BOX = ("leaf", "ancestor", "pessimistic")
 
 
 class M5ModelTree(RegressorMixin, BaseEstimator):
@@ -56,6 +57,17 @@ class M5ModelTree(RegressorMixin, BaseEstimator):
         reaches. A leaf's linear model, fitted on few rows, can run far off between and beyond
         them (a goto_pose leaf predicted -1.7 s for a 5 s drive), and an optimiser finds exactly
         such points. Not M5; Cubist bounds its rules' predictions likewise.
+    outside_leaf_box : how a row is predicted that lies outside the box of training inputs of
+        the leaf it reaches (by more than ``box_margin`` times a feature's training range).
+        A leaf split off by one feature spans the whole range of the others, and its few rows
+        may cover a small part of it: a goto_pose leaf fitted on drives of 3-3.8 m predicted
+        4.7 s for 6 m drives that took 8 s. ``"leaf"``: by its leaf (M5); ``"ancestor"``: by
+        the nearest ancestor whose box holds it (the root at last); ``"pessimistic"``: by the
+        larger of the two, for costs an optimiser minimises, which must not find a faster
+        execution where no leaf has seen one (neither extrapolation is reliable: the
+        ancestor's averages over other inputs). Features constant in training never leave
+        the box. Not M5.
+    box_margin : the tolerance of the box test, as a fraction of each feature's training range.
 
     Attributes
     ----------
@@ -78,6 +90,8 @@ class M5ModelTree(RegressorMixin, BaseEstimator):
         pruning_penalty: float = 1.0,
         ridge_alpha: float = 1e-6,
         clip_to_leaf_range: bool = True,
+        outside_leaf_box: str = "pessimistic",
+        box_margin: float = 0.05,
     ) -> None:
         self.min_samples_split = min_samples_split
         self.min_samples_leaf = min_samples_leaf
@@ -92,6 +106,8 @@ class M5ModelTree(RegressorMixin, BaseEstimator):
         self.pruning_penalty = pruning_penalty
         self.ridge_alpha = ridge_alpha
         self.clip_to_leaf_range = clip_to_leaf_range
+        self.outside_leaf_box = outside_leaf_box
+        self.box_margin = box_margin
 
     def _check_params(self) -> None:
         def need(ok: bool, what: str) -> None:
@@ -104,11 +120,13 @@ class M5ModelTree(RegressorMixin, BaseEstimator):
              f"min_samples_leaf must be an int >= 1, got {self.min_samples_leaf!r}")
         need(self.max_depth is None or (isinstance(self.max_depth, Integral) and self.max_depth >= 0),
              f"max_depth must be None or an int >= 0, got {self.max_depth!r}")
-        for name in ("min_sd_fraction", "smoothing_k", "pruning_penalty", "ridge_alpha"):
+        for name in ("min_sd_fraction", "smoothing_k", "pruning_penalty", "ridge_alpha", "box_margin"):
             value = getattr(self, name)
             need(isinstance(value, Real) and not isinstance(value, bool) and np.isfinite(value) and value >= 0,
                  f"{name} must be a finite number >= 0, got {value!r}")
         need(isinstance(self.clip_to_leaf_range, bool), f"clip_to_leaf_range must be a bool, got {self.clip_to_leaf_range!r}")
+        need(self.outside_leaf_box in _OUTSIDE_LEAF_BOX,
+             f"outside_leaf_box must be one of {_OUTSIDE_LEAF_BOX}, got {self.outside_leaf_box!r}")
         need(self.split_criterion in _SPLIT_CRITERIA,
              f"split_criterion must be one of {_SPLIT_CRITERIA}, got {self.split_criterion!r}")
         need(self.model_features in _MODEL_FEATURES,
@@ -131,7 +149,7 @@ class M5ModelTree(RegressorMixin, BaseEstimator):
         opts = ModelOptions(
             model_features=self.model_features,
             pruning=bool(self.pruning),
-            need_internal_models=bool(self.pruning or self.smoothing),
+            need_internal_models=bool(self.pruning or self.smoothing or self.outside_leaf_box != "leaf"),
             ridge_alpha=float(self.ridge_alpha),
             attribute_elimination=bool(self.attribute_elimination),
             pruning_penalty=float(self.pruning_penalty),
@@ -141,6 +159,12 @@ class M5ModelTree(RegressorMixin, BaseEstimator):
             tree = fold_smoothing(tree, float(self.smoothing_k))
         if not self.clip_to_leaf_range:
             tree = replace(tree, y_low=None, y_high=None)
+        if self.outside_leaf_box == "leaf":
+            tree = replace(tree, x_low=None, x_high=None)
+        else:
+            width = tree.x_high[0] - tree.x_low[0]
+            tolerance = np.where(width > 0, float(self.box_margin) * width, np.inf)
+            tree = replace(tree, x_tolerance=tolerance, outside_box=self.outside_leaf_box)
         self.tree_: FlatTree = tree
         self.n_nodes_ = tree.n_nodes
         self.n_leaves_ = int(tree.is_leaf.sum())

@@ -101,7 +101,7 @@ def test_linear_data_gives_one_leaf() -> None:
 @pytest.mark.parametrize("model_features", ["all", "subtree"])
 def test_folded_smoothing_equals_path_smoothing(data, model_features) -> None:
     (X, y), (X_test, _) = data
-    model = M5ModelTree(smoothing=True, smoothing_k=15.0, model_features=model_features, clip_to_leaf_range=False).fit(X[:800], y[:800])
+    model = M5ModelTree(smoothing=True, smoothing_k=15.0, model_features=model_features, clip_to_leaf_range=False, outside_leaf_box="leaf").fit(X[:800], y[:800])
     assert model.depth_ >= 3
     rows = X_test[:300]
     np.testing.assert_allclose(model.predict(rows), reference_smoothed(model.tree_, rows, 15.0), rtol=1e-10, atol=1e-10)
@@ -115,7 +115,7 @@ def test_unsmoothed_leaves_keep_their_own_models(data) -> None:
 
 def test_vectorised_predict_equals_reference_traversal(data) -> None:
     (X, y), (X_test, _) = data
-    model = M5ModelTree(pruning=False, clip_to_leaf_range=False).fit(X, y)
+    model = M5ModelTree(pruning=False, clip_to_leaf_range=False, outside_leaf_box="leaf").fit(X, y)
     assert model.depth_ >= 8
     np.testing.assert_allclose(model.predict(X_test), reference_traversal(model.tree_, X_test), rtol=1e-12)
     # rows exactly on thresholds go left
@@ -180,7 +180,8 @@ def test_non_finite_inputs_raise(bad) -> None:
 
 
 @pytest.mark.parametrize(
-    "params", [{"min_samples_split": 1}, {"model_features": "some"}, {"smoothing_k": -1.0}, {"split_criterion": "mse"}]
+    "params", [{"min_samples_split": 1}, {"model_features": "some"}, {"smoothing_k": -1.0}, {"split_criterion": "mse"},
+               {"box_margin": -0.1}, {"box_margin": True}, {"outside_leaf_box": "parent"}]
 )
 def test_invalid_parameters_raise(params) -> None:
     with pytest.raises(ValueError, match="M5ModelTree"):
@@ -207,8 +208,8 @@ def test_leaf_predictions_stay_within_the_leafs_training_targets() -> None:
     x = np.concatenate([rng.uniform(0.0, 1.0, 60), rng.uniform(9.0, 10.0, 60)])
     y = np.where(x < 5, 10.0 - 8.0 * x, 2.0 + 8.0 * (x - 9.0)) + 0.01 * rng.standard_normal(x.size)
     X, queries = x[:, None], np.array([[-3.0], [4.0], [13.0]])
-    free = M5ModelTree(clip_to_leaf_range=False, smoothing=False).fit(X, y)
-    clipped = M5ModelTree(smoothing=False).fit(X, y)
+    free = M5ModelTree(clip_to_leaf_range=False, smoothing=False, outside_leaf_box="leaf").fit(X, y)
+    clipped = M5ModelTree(smoothing=False, outside_leaf_box="leaf").fit(X, y)
     assert free.predict(queries).max() > y.max() + 5.0  # unclipped: far beyond every target
     tree = clipped.tree_
     leaves = tree.apply(queries)
@@ -216,3 +217,44 @@ def test_leaf_predictions_stay_within_the_leafs_training_targets() -> None:
     assert np.all(predicted >= tree.y_low[leaves]) and np.all(predicted <= tree.y_high[leaves])
     assert y.min() - 1e-9 <= predicted.min() and predicted.max() <= y.max() + 1e-9
     np.testing.assert_allclose(clipped.predict(X), free.predict(X), atol=0.05)  # inside the data: the same fit
+
+
+def test_rows_outside_their_leafs_inputs_are_predicted_by_the_ancestor_holding_them() -> None:
+    # dense drives of 0.5-6 m at small angles, a few 3-3.8 m drives at large angles: the
+    # large-angle leaf (3-4.75 m by its splits) has seen no drive above 3.7 m, so a 4.5 m
+    # query there must not use it
+    rng = np.random.default_rng(4)
+    dense = np.column_stack([rng.uniform(0.5, 6.0, 300), rng.uniform(0.0, 0.5, 300)])
+    sparse = np.column_stack([rng.uniform(3.0, 3.8, 12), rng.uniform(0.5, 1.0, 12)])
+    X = np.vstack([dense, sparse])
+    y = X[:, 0] + 2.0 * (X[:, 1] > 0.5) + rng.normal(0.0, 0.05, X.shape[0])
+    model = M5ModelTree(outside_leaf_box="ancestor").fit(X, y)
+    tree = model.tree_
+    inside, outside = np.array([[3.4, 0.75]]), np.array([[4.5, 0.75]])
+    leaf = int(tree.apply(outside)[0])
+    assert leaf == int(tree.apply(inside)[0]) and tree.x_high[leaf, 0] < 3.8
+    assert int(tree.predicting_node(inside, tree.apply(inside))[0]) == leaf
+
+    holder = leaf  # the reference: climb until the box (with its tolerance) holds the row
+    while holder > 0 and not np.all((outside[0] >= tree.x_low[holder] - tree.x_tolerance)
+                                    & (outside[0] <= tree.x_high[holder] + tree.x_tolerance)):
+        holder = int(tree.parent[holder])
+    assert holder != leaf
+    expected = np.clip(outside[0] @ tree.coef[holder] + tree.intercept[holder], tree.y_low[holder], tree.y_high[holder])
+    np.testing.assert_allclose(model.predict(outside), [expected])
+    capped = tree.y_high[leaf]  # the leaf's own prediction: held at its short drives' longest time
+    np.testing.assert_allclose(M5ModelTree(outside_leaf_box="leaf").fit(X, y).predict(outside), [capped])
+    # the ancestor averages over the small angles and misses the offset: neither is reliable,
+    # and the pessimistic tree, for costs an optimiser minimises, takes the larger
+    np.testing.assert_allclose(M5ModelTree(outside_leaf_box="pessimistic").fit(X, y).predict(outside), [max(expected, capped)])
+    np.testing.assert_array_equal(model.predict(X), M5ModelTree(outside_leaf_box="leaf").fit(X, y).predict(X))  # training rows: unchanged
+
+
+def test_features_constant_in_training_never_leave_the_box() -> None:
+    rng = np.random.default_rng(5)
+    X = np.column_stack([rng.uniform(0, 4, 400), np.zeros(400)])
+    y = np.where(X[:, 0] < 2, X[:, 0], 6 - 2 * X[:, 0]) + rng.normal(0, 0.01, 400)
+    model = M5ModelTree().fit(X, y)
+    shifted = X[:50].copy()
+    shifted[:, 1] = 3.0
+    np.testing.assert_array_equal(model.predict(shifted), model.predict(X[:50]))
