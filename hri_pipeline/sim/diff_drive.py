@@ -57,8 +57,8 @@ class DiffDriveActuator:
     def command(self, v_mps: float, omega_radps: float, rng: np.random.Generator) -> None:
         """Accept a control-tick command; it takes effect after the latency."""
         lim = self.limits
-        v = float(np.clip(v_mps, 0.0, lim.v_max_mps))
-        omega = float(np.clip(omega_radps, -lim.omega_max_radps, lim.omega_max_radps))
+        v = min(max(float(v_mps), 0.0), lim.v_max_mps)
+        omega = _clamp(float(omega_radps), lim.omega_max_radps)
         v, omega = self.noise.perturb_command(v, omega, rng)
         self.slip = self.noise.next_slip(self.slip, rng)
         self._queue.append((max(v, 0.0), omega))

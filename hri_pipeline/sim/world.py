@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import contextlib
 import ctypes
+import functools
 import os
 import sys
 from typing import Callable, Iterator, Sequence
@@ -47,10 +48,22 @@ def _native_stdout_silenced() -> Iterator[None]:
         os.close(saved)
 
 
+class PhysicsClient(BulletClient):
+    """A ``BulletClient`` that binds each pybullet function to its client once: the base
+    class rebuilds the binding (``inspect`` plus a ``functools.partial``) on every call, a
+    tenth of a skill's wall time at the physics rate."""
+
+    def __getattr__(self, name: str):
+        attribute = super().__getattr__(name)
+        if isinstance(attribute, functools.partial) and name != "disconnect":
+            self.__dict__[name] = attribute
+        return attribute
+
+
 def new_client(gui: bool = False) -> BulletClient:
     """A physics client of its own (DIRECT, or GUI), connected quietly."""
     with _native_stdout_silenced():
-        return BulletClient(connection_mode=p.GUI if gui else p.DIRECT)
+        return PhysicsClient(connection_mode=p.GUI if gui else p.DIRECT)
 
 
 class SimWorld:
