@@ -7,6 +7,7 @@ name: pick_up
 failure_model: true     # also learn when it fails (unreachable, grasp missed, ...)
 skill:
   _target_: hri_pipeline.skills.manipulation.PickUp
+  regrasps: 1           # a missed grasp backs up, looks at the cup again and tries once more
 n_train: 750
 sampler:                # the first table is placed under the target by reset_to (see the skill)
   x: {low: -0.8, high: 0.8}          # base along the table's -y side, as `near` in pddl/kitchen/bindings.yaml

@@ -18,8 +18,9 @@ and a fixed pitch below the horizontal (the world's ``tool_pitch_rad``):
 * ``reach``: stow pose -> pre-grasp (``approach_m`` above the grasp point). Table I's
   "B21 reach".
 * ``pick_up``: reach, descend, grasp (the world's fixed-constraint gripper closes if the tool
-  point is within ``grasp_tolerance_m`` of the cup's grasp point), lift, back to the stow
-  (carry) pose; success iff the cup is held at the end.
+  point is within ``grasp_tolerance_m`` of the cup's grasp point; a miss backs up, looks at
+  the cup again and tries ``regrasps`` more times), lift, back to the stow (carry) pose;
+  success iff the cup is held at the end.
 * ``put_down``: from the carry pose to ``lift_m`` above the spot, lower, release, lift off
   by ``approach_m``, back to stow; success iff the cup then stands upright at the spot (checked at
   least ``settle_s`` after the release).
@@ -265,21 +266,37 @@ class Reach(_ManipulationSkill):
 class PickUp(_ManipulationSkill):
     """Reach, approach, grasp, lift and carry the cup standing at (obj_x, obj_y, obj_z): the
     cup nearest that point, reached where the robot sees it (a neighbouring reach may have
-    nudged it)."""
+    nudged it). A grasp that misses (the gripper closes farther than ``grasp_tolerance_m``
+    from the cup: sensing of cup and base and the arm's settling add up at a long reach)
+    backs up to the pre-grasp point, looks at the cup again and tries again, up to
+    ``regrasps`` times, as a robot with a camera would."""
 
     name = "pick_up"
+
+    def __init__(self, regrasps: int = 1, **settings) -> None:
+        super().__init__(**settings)
+        if regrasps < 0:
+            raise ValueError(f"pick_up: regrasps must be >= 0, got {regrasps}")
+        self.regrasps = int(regrasps)
 
     def _run(self, world: KitchenWorld, params: Mapping[str, float], rng: np.random.Generator) -> str | None:
         if world.held_cup is not None:
             return FAILURE_GRASP_MISSED
         cup = world.nearest_cup(np.array((params["obj_x"], params["obj_y"], params["obj_z"])))
-        seen_x, seen_y = world.sense_cup(cup, rng)  # reach for the cup where it is seen, not where the
-        g = approach_geometry(world, {**params, "obj_x": seen_x, "obj_y": seen_y}, rng)  # plan put it
-        for target in (g.offset(up_m=self.approach_m), g.offset()):
-            failure = self.arm.move_tool(world, target, g.yaw_rad, rng)
-            if failure is not None:
-                return failure
-        if not world.grasp(cup, self.grasp_tolerance_m):
+        for attempt in range(self.regrasps + 1):
+            if attempt:  # missed: back up along the approach, then look again
+                failure = self.arm.move_tool(world, g.offset(up_m=self.approach_m), g.yaw_rad, rng)
+                if failure is not None:
+                    return failure
+            seen_x, seen_y = world.sense_cup(cup, rng)  # reach for the cup where it is seen, not
+            g = approach_geometry(world, {**params, "obj_x": seen_x, "obj_y": seen_y}, rng)  # where the plan put it
+            for target in (g.offset(up_m=self.approach_m), g.offset()):
+                failure = self.arm.move_tool(world, target, g.yaw_rad, rng)
+                if failure is not None:
+                    return failure
+            if world.grasp(cup, self.grasp_tolerance_m):
+                break
+        else:
             return FAILURE_GRASP_MISSED
         failure = self.arm.move_tool(world, g.offset(up_m=self.lift_m), g.yaw_rad, rng)
         failure = failure or self.arm.move_joints(world, world.rest_q_rad, rng)

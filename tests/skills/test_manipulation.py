@@ -167,3 +167,28 @@ def test_pick_up_reaches_for_a_nudged_cup_where_it_sees_it(world):
         assert np.hypot(seen[0] - p["obj_x"] - dx, seen[1] - p["obj_y"] - dy) < 0.02  # 5 mm per axis
         outcome = PickUp().execute(world, p, np.random.default_rng(seed))
         assert outcome.success and world.held_cup == cup, (dx, dy, outcome)
+
+
+def test_a_missed_grasp_looks_again_and_retries():
+    """With poor cup sensing (12 mm per axis instead of 5) some first grasps miss; a retry
+    after a second look rescues them and costs time, and a first grasp that holds is not
+    changed by the retry's existence."""
+    with KitchenWorld(arm_rated_tool_m=(0.8, 0.0, 0.7), cup_sensing_sigma_m=0.012) as w:
+        p = params(w, 0.45, -0.95, 1.9, 0.0, 0.0)  # a 1.05 m reach
+        outcomes = {}
+        for regrasps in (0, 1):
+            outcomes[regrasps] = []
+            for seed in range(12):
+                skill = PickUp(regrasps=regrasps)
+                skill.reset_to(w, p)
+                outcomes[regrasps].append(skill.execute(w, p, np.random.default_rng(seed)))
+    rescued = 0
+    for once, twice in zip(outcomes[0], outcomes[1]):
+        if once.success:
+            assert twice.success and twice.duration_s == once.duration_s
+        elif twice.success:
+            assert once.failure == "grasp_missed" and twice.duration_s > once.duration_s + 2.0
+            rescued += 1
+    assert rescued >= 2
+    with pytest.raises(ValueError, match="regrasps"):
+        PickUp(regrasps=-1)
