@@ -157,3 +157,11 @@ def test_soccer_refinement_runs_end_to_end(tmp_path, tracking_overrides, capsys)
     assert {"compare/refined.improvement", "compare/refined.p_value", "compare/refined.mcnemar_p",
             "compare/refined.all_improvement", "eval/refine_wall_median_s"} <= set(metrics)
     assert metrics["compare/refined.n"] == 4 and 0 < metrics["eval/refine_wall_median_s"]
+
+    # episode 1, picked by hand: the duration models are right about both modes' choices (within
+    # 5 %), and refinement's choice is the faster one by more than 10 %; a refinement that
+    # chose worse than greedy, or a chain objective that summed the wrong steps, fails here
+    episode = table[table["episode"] == 1].set_index("mode")
+    assert episode["success"].all()
+    assert ((episode["predicted_s"] - episode["duration_s"]).abs() < 0.05 * episode["duration_s"]).all()
+    assert episode.loc["refined", "duration_s"] < 0.9 * episode.loc["greedy", "duration_s"]
