@@ -1,9 +1,15 @@
-"""Simulation speed per skill: simulated seconds per wall second, one worker and all cores.
+"""Simulation speed per skill: simulated seconds per wall second, one worker and all cores,
+beside the raw physics of the same world.
 
     python benchmarks/bench_sim.py [--episodes 60] [--skills goto_pose,dribble_ball,approach_ball,reach]
 
 Episodes are sampled and executed exactly as the collection stage does (same configs, same
 chunked parallel collector); world start-up and process start-up are included in the time.
+The raw baseline steps the skill's world, in the same process, without any controller: a
+base gets a velocity set at every physics substep and one robot-ball contact query per
+control tick (as the skills do); an arm gets its joint torques set at every substep.
+``skill/raw`` is the skill's rate on one core over the raw rate; ``x1 worker`` is the
+throughput over one worker's.
 """
 
 from __future__ import annotations
@@ -15,6 +21,7 @@ import time
 from pathlib import Path
 
 from hydra import compose, initialize_config_dir
+from hydra.utils import instantiate
 
 from hri_pipeline.executors import LocalExecutor
 from hri_pipeline.pipeline.collection import collect
@@ -41,17 +48,49 @@ def measure(skill: str, episodes: int, workers: int) -> tuple[float, float, floa
     return simulated, wall, simulated / wall
 
 
+def raw_physics_rate(skill: str, sim_seconds: float = 60.0) -> float:
+    """Simulated seconds per wall second of the skill's world stepped without a controller."""
+    world = instantiate(dict(spec_for(skill, chunk_size=1).collection.world), _convert_="all")
+    c, n_sub = world.client, world.substeps_per_control
+    ticks = int(sim_seconds * world.control_hz)
+    try:
+        started = time.perf_counter()
+        if hasattr(world, "robot_id"):  # a mobile base (the soccer field: with its ball)
+            ball = getattr(world, "ball_id", None)
+            for _ in range(ticks):
+                for _ in range(n_sub):
+                    c.resetBaseVelocity(world.robot_id, (0.3, 0.0, 0.0), (0.0, 0.0, 0.2))
+                    world.step_physics()
+                if ball is not None:
+                    world.in_contact(world.robot_id, ball)
+        else:  # an arm
+            for _ in range(ticks):
+                c.getJointStates(world.arm, world.joint_indices)
+                for _ in range(n_sub):
+                    c.setJointMotorControlArray(world.arm, world.joint_indices, c.TORQUE_CONTROL, forces=[0.1, 0.1])
+                    world.step_physics()
+        wall = time.perf_counter() - started
+    finally:
+        world.close()
+    return ticks / world.control_hz / wall
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--episodes", type=int, default=60)
     parser.add_argument("--skills", default="goto_pose,dribble_ball,approach_ball,reach")
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="the 'all cores' worker count")
     args = parser.parse_args()
-    print(f"{'skill':<15}{'workers':>8}{'episodes':>9}{'sim s':>9}{'wall s':>8}{'sim-s/s':>9}{'per core':>9}")
+    print(f"{'skill':<15}{'workers':>8}{'episodes':>9}{'sim s':>9}{'wall s':>8}{'sim-s/s':>9}{'per core':>9}"
+          f"{'raw s/s':>9}{'skill/raw':>10}{'x1 worker':>10}")
     for skill in args.skills.split(","):
+        raw = raw_physics_rate(skill)
+        one_worker = None
         for workers in sorted({1, args.workers}):
             simulated, wall, rate = measure(skill, args.episodes, workers)
-            print(f"{skill:<15}{workers:>8}{args.episodes:>9}{simulated:>9.0f}{wall:>8.1f}{rate:>9.0f}{rate / workers:>9.0f}")
+            one_worker = one_worker or rate
+            print(f"{skill:<15}{workers:>8}{args.episodes:>9}{simulated:>9.0f}{wall:>8.1f}{rate:>9.0f}{rate / workers:>9.0f}"
+                  f"{raw:>9.0f}{rate / workers / raw:>10.2f}{rate / one_worker:>10.2f}")
 
 
 if __name__ == "__main__":

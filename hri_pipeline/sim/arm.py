@@ -130,6 +130,7 @@ class PowerCubeArmWorld(SimWorld):
         self._damping = self.joint_damping_nms.tolist()
         self._tau_noise = self.torque_noise_nm.tolist()
         self._bias_nm = [0.0, 0.0]
+        self._read_at: tuple[int, float, float] | None = None  # (physics step, qd1, qd2) last measured
         self.mark_baseline()
 
     def _joint_index(self, name: str) -> int:
@@ -142,6 +143,7 @@ class PowerCubeArmWorld(SimWorld):
     def set_joint_state(self, q_rad: Sequence[float], qd_radps: Sequence[float]) -> None:
         """Reset the world to its baseline, then put the joints at ``q_rad`` moving at ``qd_radps``."""
         self.restore_baseline()
+        self._read_at = None
         self._bias_nm = [0.0, 0.0]
         for j, q, qd in zip(self.joint_indices, q_rad, qd_radps):
             self.client.resetJointState(self.arm, j, float(q), float(qd))
@@ -157,6 +159,7 @@ class PowerCubeArmWorld(SimWorld):
         Plain float lists: this runs on every control tick.
         """
         (q1, qd1, *_), (q2, qd2, *_) = self._get_joint_states(self.arm, self.joint_indices)
+        self._read_at = (self._physics_steps, qd1, qd2)  # step_torque's damping needs these too
         if not self.noise:
             return [q1, q2], [qd1, qd2]
         n1, n2, m1, m2 = rng.standard_normal(4).tolist()
@@ -190,7 +193,11 @@ class PowerCubeArmWorld(SimWorld):
             w1, w2 = rng.standard_normal(2).tolist()
             t1 += self._bias_nm[0] + self._tau_noise[0] * w1
             t2 += self._bias_nm[1] + self._tau_noise[1] * w2
-        (_, qd1, *_), (_, qd2, *_) = self._get_joint_states(self.arm, self.joint_indices)
+        read = self._read_at
+        if read is not None and read[0] == self._physics_steps:  # measured since the last step
+            qd1, qd2 = read[1], read[2]
+        else:
+            (_, qd1, *_), (_, qd2, *_) = self._get_joint_states(self.arm, self.joint_indices)
         forces = [t1 - self._damping[0] * qd1, t2 - self._damping[1] * qd2]
         for _ in range(self.substeps_per_control):
             self._set_motor(self.arm, self.joint_indices, self._torque_mode, forces=forces)
