@@ -4,17 +4,15 @@ robot's own executions, tracked and reused like the duration models."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
-from typing import Any, Mapping, Sequence
+from functools import cached_property
+from typing import Any, Mapping
 
 import numpy as np
 import pandas as pd
 from hydra.utils import instantiate
 from sklearn.base import clone
-from sklearn.ensemble import ExtraTreesClassifier, RandomForestClassifier
-from sklearn.tree import DecisionTreeClassifier
-from sklearn.utils import check_array
 
-from hri_pipeline.models import rules_text
+from hri_pipeline.models import CompiledTrees, rules_text
 from hri_pipeline.pipeline import failure_plots
 from hri_pipeline.pipeline.action_models import find_model, model_identity, obtain_dataset, registered_name, require_training_allowed
 from hri_pipeline.pipeline.context import ActionSpec, RunContext
@@ -83,46 +81,22 @@ class SuccessPredictor:
         """The classifier's success probability per row (a plain verdict as 0 / 1 where it
         has no probabilities or only its verdict is asked for)."""
         X = self.features.transform(columns)
-        trees = trees_of(self.model)
+        trees = self._compiled
         if self.laplace and trees is None:
             raise TypeError(f"laplace success estimates need a decision tree or forest, not {type(self.model).__name__}")
         classes = list(self.model.classes_)
         if True not in classes:
             return np.zeros(len(X))
-        if trees is not None:
-            if not np.isfinite(X).all():  # as scikit-learn's trees: infinity raises, NaN is routed
-                check_array(X, ensure_all_finite="allow-nan")
-            return self._leaf_shares(X, trees, classes.index(True))
+        if trees is not None:  # the optimiser's hot path: the leaves read directly, as predict_proba would
+            return trees.shares(X, self.laplace)
         if not hasattr(self.model, "predict_proba") or (self.min_probability <= 0.5 and not self.failure_cost_s):
             return np.asarray(self.model.predict(X)).astype(float)
         return self.model.predict_proba(X)[:, classes.index(True)]
 
-    def _leaf_shares(self, X: np.ndarray, trees: Sequence[DecisionTreeClassifier], success_column: int) -> np.ndarray:
-        """The trees' leaf statistics read directly (the optimiser's hot path: scikit-learn's
-        input validation would cost more than the lookup); a forest averages its trees' leaf
-        shares as its ``predict_proba`` does."""
-        X32 = np.ascontiguousarray(X, dtype=np.float32)
-        share = np.zeros(len(X))
-        for estimator in trees:
-            tree = estimator.tree_
-            leaves = tree.apply(X32)
-            weights = tree.value[leaves, 0, :]
-            leaf_share = weights[:, success_column] / weights.sum(axis=1)
-            if self.laplace:
-                n = tree.n_node_samples[leaves]
-                leaf_share = (leaf_share * n + 1.0) / (n + 2.0)
-            share += leaf_share
-        return share / len(trees)
-
-
-def trees_of(model: Any) -> Sequence[DecisionTreeClassifier] | None:
-    """The single-output classification trees whose leaves make ``model``'s verdict (a tree,
-    or a random / extra-trees forest), else None."""
-    if isinstance(model, DecisionTreeClassifier) and model.n_outputs_ == 1:
-        return [model]
-    if isinstance(model, (RandomForestClassifier, ExtraTreesClassifier)) and model.n_outputs_ == 1:
-        return model.estimators_
-    return None
+    @cached_property
+    def _compiled(self) -> CompiledTrees | None:
+        """The model's trees compiled for the success class (None: not a tree or forest)."""
+        return CompiledTrees.of(self.model, True)
 
 
 @dataclass(frozen=True)

@@ -20,13 +20,16 @@ from hri_pipeline.optimization import Bounds, OptimizeResult
 from hri_pipeline.planning import InstantiatedPlan
 
 Predictor = Callable[[Mapping[str, np.ndarray]], np.ndarray]
-"""Parameter columns -> predicted duration per row (a TrainedModel's ``predict``)."""
+"""Parameter columns -> predicted duration per row (a TrainedModel's ``predict``). Row-wise:
+a row's prediction does not depend on the other rows (the objective asks about the rows of
+all steps of one skill in one call)."""
 
 Validity = Callable[[Mapping[str, np.ndarray]], np.ndarray]
 """Parameter columns -> boolean mask, True where the step is predicted to succeed. A validity
 may offer ``relaxed() -> Validity | None``: a weaker check for when no point passes this one,
 and ``assess(columns) -> (mask, seconds)``: the mask and the expected time a failure costs
-(its probability times its price), which the objective adds to the predicted durations."""
+(its probability times its price), which the objective adds to the predicted durations.
+Row-wise, as a ``Predictor``."""
 
 WINDOWS = ("greedy", "refined", "chain")
 
@@ -92,12 +95,14 @@ class ChainObjective:
         """True where every checked step's failure model predicts success, and the expected
         seconds lost to failures (checks that price them, see ``Validity``)."""
         ok, risk_s = np.ones(n, dtype=bool), np.zeros(n)
-        for k in sorted(set(self.steps) | set(self.constrained_steps)):
-            check = self.checks[k] if self.checks else None
-            if check is not None:
-                passed, cost_s = assessed(check, columns[k])
-                ok &= passed
-                risk_s += cost_s
+        checked = [k for k in sorted(set(self.steps) | set(self.constrained_steps)) if self.checks and self.checks[k] is not None]
+        cost_of: dict[int, np.ndarray] = {}
+        for check, ks in _groups(checked, lambda k: self.checks[k], columns):
+            passed, cost_s = assessed(check, _stacked([columns[k] for k in ks]))
+            ok &= passed.reshape(len(ks), n).all(axis=0)
+            cost_of.update(zip(ks, cost_s.reshape(len(ks), n)))
+        for k in checked:  # summed in step order, whatever the grouping
+            risk_s += cost_of[k]
         return ok, risk_s
 
     def per_step(self, X: np.ndarray) -> np.ndarray:
@@ -106,16 +111,17 @@ class ChainObjective:
 
     def _evaluate(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         columns = self.step_columns(X)
-        out = np.empty((len(X), len(self.steps)))
-        for j, k in enumerate(self.steps):
-            skill = self.plan.steps[k].skill
-            predicted = np.asarray(self.predictors[skill](columns[k]), dtype=float)
+        n = len(X)
+        out = np.empty((n, len(self.steps)))
+        at = {k: j for j, k in enumerate(self.steps)}
+        for predictor, ks in _groups(self.steps, lambda k: self.predictors[self.plan.steps[k].skill], columns):
+            predicted = np.asarray(predictor(_stacked([columns[k] for k in ks])), dtype=float)
             if not np.all(np.isfinite(predicted)):
-                raise ValueError(f"duration model of {skill!r} predicted non-finite values")
-            out[:, j] = predicted
-        risk_s = np.zeros(len(X))
+                raise ValueError(f"duration model of {self.plan.steps[ks[0]].skill!r} predicted non-finite values")
+            out[:, [at[k] for k in ks]] = predicted.reshape(len(ks), n).T
+        risk_s = np.zeros(n)
         if any(c is not None for c in self.checks):
-            ok, risk_s = self.assess(columns, len(X))
+            ok, risk_s = self.assess(columns, n)
             out[~ok] = np.inf
         return out, risk_s
 
@@ -123,6 +129,23 @@ class ChainObjective:
         """Summed predicted durations plus the expected cost of failures."""
         durations, risk_s = self._evaluate(np.atleast_2d(X))
         return durations.sum(axis=1) + risk_s
+
+
+def _groups(steps: Sequence[int], model_of: Callable[[int], Any], columns: Sequence[Mapping[str, np.ndarray]]) -> list[tuple[Any, list[int]]]:
+    """``steps`` grouped by the model (predictor or check) that evaluates them and their
+    parameter names, in order of first appearance: one call per group instead of per step."""
+    groups: dict[tuple[int, tuple[str, ...]], tuple[Any, list[int]]] = {}
+    for k in steps:
+        model = model_of(k)
+        groups.setdefault((id(model), tuple(columns[k])), (model, []))[1].append(k)
+    return list(groups.values())
+
+
+def _stacked(parts: Sequence[Mapping[str, np.ndarray]]) -> Mapping[str, np.ndarray]:
+    """The rows of several steps' parameter columns one after the other."""
+    if len(parts) == 1:
+        return parts[0]
+    return {name: np.concatenate([part[name] for part in parts]) for name in parts[0]}
 
 
 @dataclass(frozen=True)

@@ -180,3 +180,51 @@ def test_a_step_with_nothing_to_choose_reports_its_duration_model_whatever_the_c
     reject = {"second": lambda c: np.zeros(len(c["a"]), dtype=bool)}
     choice = refine(plan, PREDICTORS, 0, "refined", GridOptimizer(), np.random.default_rng(0), {}, validity=reject)
     np.testing.assert_allclose(choice.predicted_s, [5.0])  # 1 + 2 |0 - 2|, not INVALID
+
+
+def _three_legs():
+    """first -> second -> first -> second: two steps of each skill, chained by free angles."""
+    names = ("p1.a", "p2.a", "p3.a")
+    steps = (
+        InstantiatedStep(0, "first", "first", ("p0", "p1"), (StepParameter("a_g", free="p1.a"),)),
+        InstantiatedStep(1, "second", "second", ("p1", "p2"), (StepParameter("a", free="p1.a"),)),
+        InstantiatedStep(2, "first", "first", ("p2", "p3"), (StepParameter("a_g", free="p2.a"),)),
+        InstantiatedStep(3, "second", "second", ("p3", "p4"), (StepParameter("a", free="p3.a"),)),
+    )
+    return InstantiatedPlan(steps, tuple(FreeParameter(n, -3.0, 3.0) for n in names))
+
+
+class _Counting:
+    """A row-wise predictor or priced check that counts its calls."""
+
+    def __init__(self, f, key):
+        self.f, self.key, self.calls = f, key, 0
+
+    def __call__(self, c):
+        self.calls += 1
+        return self.f(c[self.key])
+
+    def assess(self, c):
+        self.calls += 1
+        return c[self.key] < 2.5, 0.1 * np.abs(c[self.key]) + 1e-3 / 3.0
+
+
+def test_steps_of_one_skill_are_evaluated_in_one_call_with_the_values_of_one_call_per_step():
+    plan = _three_legs()
+    first, second = _Counting(lambda a: 1.0 + np.abs(a) / 3.0, "a_g"), _Counting(lambda a: 1.0 + 2.0 * np.abs(a - 2.0) / 7.0, "a")
+    check = _Counting(None, "a")
+    objective = ChainObjective(plan, {"first": first, "second": second}, (0, 1, 2, 3), checks=(None, check, None, check))
+    X = np.random.default_rng(0).uniform(-3, 3, (50, 3))
+    cost = objective(X)
+    assert (first.calls, second.calls, check.calls) == (1, 1, 1)
+    columns = plan.parameters_for_batch(X)  # the same sums, one step at a time in step order
+    durations = np.column_stack([(first if k % 2 == 0 else second)(columns[k]) for k in range(4)])
+    risk = np.zeros(len(X))
+    ok = np.ones(len(X), dtype=bool)
+    for k in (1, 3):
+        passed, cost_s = check.assess(columns[k])
+        ok &= passed
+        risk += cost_s
+    durations[~ok] = np.inf
+    np.testing.assert_array_equal(cost, durations.sum(axis=1) + risk)
+    assert np.isinf(cost).any() and np.isfinite(cost).any()
