@@ -170,10 +170,11 @@ def compare(old: Sequence[Decision], new: Sequence[Decision]) -> str:
         return f"  decision sequences differ in length: {len(old)} vs {len(new)}"
     same = sum(np.array_equal(a.refinement.values, b.refinement.values) and a.step == b.step for a, b in zip(old, new))
     finite = [(a.cost, b.cost) for a, b in zip(old, new) if np.isfinite(a.cost) and np.isfinite(b.cost)]
-    gap = max((abs(b - a) / abs(a) for a, b in finite), default=0.0)
-    worse = max((100.0 * (b - a) / abs(a) for a, b in finite), default=0.0)
-    return (f"  identical choices: {same} of {len(old)}; largest relative cost difference {100 * gap:.4f} %"
-            f" (new worse by at most {max(worse, 0.0):.4f} %)")
+    change = np.array([100.0 * (b - a) / abs(a) for a, b in finite]) if finite else np.zeros(1)
+    validity = sum(a.refinement.valid != b.refinement.valid for a, b in zip(old, new))
+    return (f"  identical choices: {same} of {len(old)}; predicted cost new vs old: median {np.median(change):+.4f} %, "
+            f"worst {change.max():+.4f} %, best {change.min():+.4f} %, > +1 %: {int((change > 1.0).sum())}; "
+            f"validity differs: {validity}")
 
 
 def run_chain(benches: Mapping[str, Bench], profile: str | None) -> dict[str, list[Decision]]:
@@ -212,7 +213,10 @@ def main() -> None:
     parser.add_argument("--store-kitchen", default=None)
     parser.add_argument("--cache", default="/tmp/bench_refinement")
     parser.add_argument("--profile", choices=["old", "new"], default=None)
+    parser.add_argument("--new-optimizer", default="", help="constructor arguments of the new variant's optimizer "
+                        "over the scenario's, e.g. patience=5,population_size=60 (its choices then differ)")
     args = parser.parse_args()
+    changed = {k: float(v) if "." in v else int(v) for k, v in (kv.split("=") for kv in args.new_optimizer.split(",") if kv)}
     code = {"new": REPO}
     if args.baseline != "none":
         revision = args.baseline
@@ -224,6 +228,10 @@ def main() -> None:
     for chain in args.chains.split(","):
         benches = {v: build(path, chain, args.seed, args.episodes, getattr(args, f"store_{chain}"), args.cache)
                    for v, path in code.items()}
+        if changed:
+            optimizer = benches["new"].optimizer
+            benches["new"].optimizer = type(optimizer)(**{**optimizer.get_params(), **changed})
+            print(f"new optimizer: {benches['new'].optimizer!r}")
         decisions = run_chain(benches, args.profile)
         first = next(iter(benches.values()))
         modes = [m for m in first.modes if first.modes[m].parameters != "fixed"]

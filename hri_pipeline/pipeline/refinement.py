@@ -93,16 +93,25 @@ class ChainObjective:
 
     def assess(self, columns: list[dict[str, np.ndarray]], n: int) -> tuple[np.ndarray, np.ndarray]:
         """True where every checked step's failure model predicts success, and the expected
-        seconds lost to failures (checks that price them, see ``Validity``)."""
-        ok, risk_s = np.ones(n, dtype=bool), np.zeros(n)
+        seconds lost to failures (checks that price them, see ``Validity``). A check sees only
+        the rows the checks before it accepted: a rejected row's risk is not summed (the
+        objective is INVALID there anyway)."""
+        ok = np.ones(n, dtype=bool)
         checked = [k for k in sorted(set(self.steps) | set(self.constrained_steps)) if self.checks and self.checks[k] is not None]
         cost_of: dict[int, np.ndarray] = {}
         for check, ks in _groups(checked, lambda k: self.checks[k], columns):
-            passed, cost_s = assessed(check, _stacked([columns[k] for k in ks]))
-            ok &= passed.reshape(len(ks), n).all(axis=0)
-            cost_of.update(zip(ks, cost_s.reshape(len(ks), n)))
+            rows = np.flatnonzero(ok)
+            if not len(rows):
+                break
+            passed, cost_s = assessed(check, _stacked([_rows(columns[k], rows, n) for k in ks]))
+            for k, part in zip(ks, cost_s.reshape(len(ks), len(rows))):
+                cost_of[k] = np.zeros(n)
+                cost_of[k][rows] = part
+            ok[rows] = passed.reshape(len(ks), len(rows)).all(axis=0)
+        risk_s = np.zeros(n)
         for k in checked:  # summed in step order, whatever the grouping
-            risk_s += cost_of[k]
+            if k in cost_of:
+                risk_s += cost_of[k]
         return ok, risk_s
 
     def per_step(self, X: np.ndarray) -> np.ndarray:
@@ -110,19 +119,21 @@ class ChainObjective:
         return self._evaluate(np.atleast_2d(X))[0]
 
     def _evaluate(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Durations and risks; the checks come first, and the duration models predict only
+        the rows they accept (the others are INVALID whatever their durations)."""
         columns = self.step_columns(X)
         n = len(X)
-        out = np.empty((n, len(self.steps)))
+        ok, risk_s = self.assess(columns, n)
+        rows = np.flatnonzero(ok)
+        out = np.full((n, len(self.steps)), np.inf)
         at = {k: j for j, k in enumerate(self.steps)}
         for predictor, ks in _groups(self.steps, lambda k: self.predictors[self.plan.steps[k].skill], columns):
-            predicted = np.asarray(predictor(_stacked([columns[k] for k in ks])), dtype=float)
+            if not len(rows):
+                break
+            predicted = np.asarray(predictor(_stacked([_rows(columns[k], rows, n) for k in ks])), dtype=float)
             if not np.all(np.isfinite(predicted)):
                 raise ValueError(f"duration model of {self.plan.steps[ks[0]].skill!r} predicted non-finite values")
-            out[:, [at[k] for k in ks]] = predicted.reshape(len(ks), n).T
-        risk_s = np.zeros(n)
-        if any(c is not None for c in self.checks):
-            ok, risk_s = self.assess(columns, n)
-            out[~ok] = np.inf
+            out[rows[:, None], [at[k] for k in ks]] = predicted.reshape(len(ks), len(rows)).T
         return out, risk_s
 
     def __call__(self, X: np.ndarray) -> np.ndarray:
@@ -139,6 +150,11 @@ def _groups(steps: Sequence[int], model_of: Callable[[int], Any], columns: Seque
         model = model_of(k)
         groups.setdefault((id(model), tuple(columns[k])), (model, []))[1].append(k)
     return list(groups.values())
+
+
+def _rows(columns: Mapping[str, np.ndarray], rows: np.ndarray, n: int) -> Mapping[str, np.ndarray]:
+    """``columns`` at ``rows`` (all ``n`` rows: as they are)."""
+    return columns if len(rows) == n else {name: values[rows] for name, values in columns.items()}
 
 
 def _stacked(parts: Sequence[Mapping[str, np.ndarray]]) -> Mapping[str, np.ndarray]:

@@ -228,3 +228,24 @@ def test_steps_of_one_skill_are_evaluated_in_one_call_with_the_values_of_one_cal
     durations[~ok] = np.inf
     np.testing.assert_array_equal(cost, durations.sum(axis=1) + risk)
     assert np.isinf(cost).any() and np.isfinite(cost).any()
+
+
+def test_refinement_with_a_forest_check_chooses_the_point_it_chose_before_the_hot_path_was_optimised():
+    """A fixed chain with a priced random-forest check (margins, certainty, Laplace): the GA's
+    choice, its cost and its number of evaluations, bit for bit as before the failure checks
+    read compiled trees and the objective batched its steps (commit 97356ad)."""
+    from sklearn.ensemble import RandomForestClassifier
+
+    from hri_pipeline.features import RawFeatures
+    from hri_pipeline.pipeline.failure_models import SuccessPredictor
+
+    rng = np.random.default_rng(0)
+    x = rng.uniform(-3, 3, (400, 1))
+    fails = np.abs(x[:, 0] - 1.0) <= 0.6 + 0.3 * rng.standard_normal(400)  # around a = 1, with a noisy border
+    forest = RandomForestClassifier(n_estimators=10, min_samples_leaf=3, random_state=0).fit(x, ~fails)
+    check = SuccessPredictor(forest, RawFeatures(["a"]), 0.8, {"a": 0.1}, laplace=True, failure_cost_s=5.0)
+    predictors = {"first": lambda c: 1.0 + np.abs(c["a_g"]) / 3.0, "second": lambda c: 1.0 + 2.0 * np.abs(c["a"] - 1.2) / 7.0}
+    choice = refine_step(_three_legs(), predictors, 0, (0, 1, 2, 3), GeneticOptimizer(), np.random.default_rng(3), {},
+                         checks=(None, check, None, check))
+    assert choice.values.tolist() == [-0.34338309213698803, -2.2036570346273265e-08, 2.036720824416327]
+    assert choice.result.fun == 4.923363438757116 and choice.result.n_evaluations == 9752
