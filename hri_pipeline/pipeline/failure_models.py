@@ -65,6 +65,8 @@ class SuccessPredictor:
     def _variant_shares(self, columns: Mapping[str, np.ndarray]) -> np.ndarray:
         """(1 + 2 * len(margins), n) success shares: at the point and moved by each margin."""
         n = len(next(iter(columns.values())))
+        if not self.margins and all(np.ndim(v) == 1 for v in columns.values()):
+            return self._shares(columns)[None, :]  # the point alone: no copies
         shifts = [(name, sign * float(delta)) for name, delta in self.margins.items() for sign in (-1.0, 1.0)]
         variants = 1 + len(shifts)
         stacked = {k: np.tile(np.broadcast_to(np.asarray(v, dtype=float), (n,)), variants) for k, v in columns.items()}
