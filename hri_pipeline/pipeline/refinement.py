@@ -20,13 +20,16 @@ from hri_pipeline.optimization import Bounds, OptimizeResult
 from hri_pipeline.planning import InstantiatedPlan
 
 Predictor = Callable[[Mapping[str, np.ndarray]], np.ndarray]
-"""Parameter columns -> predicted duration per row (a TrainedModel's ``predict``)."""
+"""Parameter columns -> predicted duration per row (a TrainedModel's ``predict``). Row-wise:
+a row's prediction does not depend on the other rows (the objective asks about the rows of
+all steps of one skill in one call)."""
 
 Validity = Callable[[Mapping[str, np.ndarray]], np.ndarray]
 """Parameter columns -> boolean mask, True where the step is predicted to succeed. A validity
 may offer ``relaxed() -> Validity | None``: a weaker check for when no point passes this one,
 and ``assess(columns) -> (mask, seconds)``: the mask and the expected time a failure costs
-(its probability times its price), which the objective adds to the predicted durations."""
+(its probability times its price), which the objective adds to the predicted durations.
+Row-wise, as a ``Predictor``."""
 
 WINDOWS = ("greedy", "refined", "chain")
 
@@ -90,14 +93,25 @@ class ChainObjective:
 
     def assess(self, columns: list[dict[str, np.ndarray]], n: int) -> tuple[np.ndarray, np.ndarray]:
         """True where every checked step's failure model predicts success, and the expected
-        seconds lost to failures (checks that price them, see ``Validity``)."""
-        ok, risk_s = np.ones(n, dtype=bool), np.zeros(n)
-        for k in sorted(set(self.steps) | set(self.constrained_steps)):
-            check = self.checks[k] if self.checks else None
-            if check is not None:
-                passed, cost_s = assessed(check, columns[k])
-                ok &= passed
-                risk_s += cost_s
+        seconds lost to failures (checks that price them, see ``Validity``). A check sees only
+        the rows the checks before it accepted: a rejected row's risk is not summed (the
+        objective is INVALID there anyway)."""
+        ok = np.ones(n, dtype=bool)
+        checked = [k for k in sorted(set(self.steps) | set(self.constrained_steps)) if self.checks and self.checks[k] is not None]
+        cost_of: dict[int, np.ndarray] = {}
+        for check, ks in _groups(checked, lambda k: self.checks[k], columns):
+            rows = np.flatnonzero(ok)
+            if not len(rows):
+                break
+            passed, cost_s = assessed(check, _stacked([_rows(columns[k], rows, n) for k in ks]))
+            for k, part in zip(ks, cost_s.reshape(len(ks), len(rows))):
+                cost_of[k] = np.zeros(n)
+                cost_of[k][rows] = part
+            ok[rows] = passed.reshape(len(ks), len(rows)).all(axis=0)
+        risk_s = np.zeros(n)
+        for k in checked:  # summed in step order, whatever the grouping
+            if k in cost_of:
+                risk_s += cost_of[k]
         return ok, risk_s
 
     def per_step(self, X: np.ndarray) -> np.ndarray:
@@ -105,24 +119,49 @@ class ChainObjective:
         return self._evaluate(np.atleast_2d(X))[0]
 
     def _evaluate(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Durations and risks; the checks come first, and the duration models predict only
+        the rows they accept (the others are INVALID whatever their durations)."""
         columns = self.step_columns(X)
-        out = np.empty((len(X), len(self.steps)))
-        for j, k in enumerate(self.steps):
-            skill = self.plan.steps[k].skill
-            predicted = np.asarray(self.predictors[skill](columns[k]), dtype=float)
+        n = len(X)
+        ok, risk_s = self.assess(columns, n)
+        rows = np.flatnonzero(ok)
+        out = np.full((n, len(self.steps)), np.inf)
+        at = {k: j for j, k in enumerate(self.steps)}
+        for predictor, ks in _groups(self.steps, lambda k: self.predictors[self.plan.steps[k].skill], columns):
+            if not len(rows):
+                break
+            predicted = np.asarray(predictor(_stacked([_rows(columns[k], rows, n) for k in ks])), dtype=float)
             if not np.all(np.isfinite(predicted)):
-                raise ValueError(f"duration model of {skill!r} predicted non-finite values")
-            out[:, j] = predicted
-        risk_s = np.zeros(len(X))
-        if any(c is not None for c in self.checks):
-            ok, risk_s = self.assess(columns, len(X))
-            out[~ok] = np.inf
+                raise ValueError(f"duration model of {self.plan.steps[ks[0]].skill!r} predicted non-finite values")
+            out[rows[:, None], [at[k] for k in ks]] = predicted.reshape(len(ks), len(rows)).T
         return out, risk_s
 
     def __call__(self, X: np.ndarray) -> np.ndarray:
         """Summed predicted durations plus the expected cost of failures."""
         durations, risk_s = self._evaluate(np.atleast_2d(X))
         return durations.sum(axis=1) + risk_s
+
+
+def _groups(steps: Sequence[int], model_of: Callable[[int], Any], columns: Sequence[Mapping[str, np.ndarray]]) -> list[tuple[Any, list[int]]]:
+    """``steps`` grouped by the model (predictor or check) that evaluates them and their
+    parameter names, in order of first appearance: one call per group instead of per step."""
+    groups: dict[tuple[int, tuple[str, ...]], tuple[Any, list[int]]] = {}
+    for k in steps:
+        model = model_of(k)
+        groups.setdefault((id(model), tuple(columns[k])), (model, []))[1].append(k)
+    return list(groups.values())
+
+
+def _rows(columns: Mapping[str, np.ndarray], rows: np.ndarray, n: int) -> Mapping[str, np.ndarray]:
+    """``columns`` at ``rows`` (all ``n`` rows: as they are)."""
+    return columns if len(rows) == n else {name: values[rows] for name, values in columns.items()}
+
+
+def _stacked(parts: Sequence[Mapping[str, np.ndarray]]) -> Mapping[str, np.ndarray]:
+    """The rows of several steps' parameter columns one after the other."""
+    if len(parts) == 1:
+        return parts[0]
+    return {name: np.concatenate([part[name] for part in parts]) for name in parts[0]}
 
 
 @dataclass(frozen=True)
