@@ -83,12 +83,12 @@ class SuccessPredictor:
         """The classifier's success probability per row (a plain verdict as 0 / 1 where it
         has no probabilities or only its verdict is asked for)."""
         X = self.features.transform(columns)
-        trees = self._compiled
-        if self.laplace and trees is None:
-            raise TypeError(f"laplace success estimates need a decision tree or forest, not {type(self.model).__name__}")
         classes = list(self.model.classes_)
         if True not in classes:
             return np.zeros(len(X))
+        trees = self._compiled
+        if self.laplace and trees is None:
+            raise TypeError(f"laplace success estimates need a decision tree or forest, not {type(self.model).__name__}")
         if trees is not None:  # the optimiser's hot path: the leaves read directly, as predict_proba would
             return trees.shares(X, self.laplace)
         if not hasattr(self.model, "predict_proba") or (self.min_probability <= 0.5 and not self.failure_cost_s):

@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Mapping, Sequence
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 
@@ -267,13 +267,13 @@ class PickUp(_ManipulationSkill):
     """Reach, approach, grasp, lift and carry the cup standing at (obj_x, obj_y, obj_z): the
     cup nearest that point, reached where the robot sees it (a neighbouring reach may have
     nudged it). A grasp that misses (the gripper closes farther than ``grasp_tolerance_m``
-    from the cup: sensing of cup and base and the arm's settling add up at a long reach)
+    from the cup: the sensing errors of cup and base add up, most at a long reach)
     backs up to the pre-grasp point, looks at the cup again and tries again, up to
     ``regrasps`` times, as a robot with a camera would."""
 
     name = "pick_up"
 
-    def __init__(self, regrasps: int = 1, **settings) -> None:
+    def __init__(self, regrasps: int = 1, **settings: Any) -> None:
         super().__init__(**settings)
         if regrasps < 0:
             raise ValueError(f"pick_up: regrasps must be >= 0, got {regrasps}")
