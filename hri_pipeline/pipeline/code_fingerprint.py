@@ -19,6 +19,7 @@ import hashlib
 import importlib
 import importlib.metadata
 import importlib.util
+import os
 from pathlib import Path
 from typing import Any, Iterable, Mapping
 
@@ -50,6 +51,32 @@ def fingerprints(modules: Iterable[str], package: str = "hri_pipeline") -> dict[
             out[module] = source_hash(module)
             todo.extend(m for m in imported_modules(module) if m not in out)
     return dict(sorted(out.items()))
+
+
+PACKAGE_FILES = ("*.py", "*.yaml", "*.pddl")
+"""What ``package_hash`` covers: the sources, the configs and the planning domains."""
+
+
+@functools.lru_cache(maxsize=None)
+def package_hash(package: str = "hri_pipeline") -> str:
+    """A short sha256 over every source, config and PDDL file of ``package`` (relative paths
+    and contents, CRLF read as LF; the package's linked ``conf`` and ``pddl`` included): a
+    whole evaluation is only as current as all the code behind it."""
+    root = _source_path(package).parent
+    files = sorted({f for pattern in PACKAGE_FILES for f in _walk(root, pattern)})
+    digest = hashlib.sha256()
+    for relative in files:
+        digest.update(relative.encode() + b"\0" + (root / relative).read_bytes().replace(b"\r\n", b"\n") + b"\0")
+    return digest.hexdigest()[:16]
+
+
+def _walk(root: Path, pattern: str) -> list[str]:
+    """Files matching ``pattern`` under ``root``, following links, as posix paths relative to it."""
+    found = []
+    for directory, subdirectories, names in os.walk(root, followlinks=True):
+        subdirectories[:] = [d for d in subdirectories if d != "__pycache__"]
+        found += [(Path(directory) / n).relative_to(root).as_posix() for n in names if Path(n).match(pattern)]
+    return found
 
 
 def target_modules(config: Any) -> list[str]:
@@ -107,7 +134,7 @@ def library_version(package: str) -> str:
 def cache_clear() -> None:
     """Forget this process's fingerprints (after a module was edited)."""
     importlib.invalidate_caches()
-    for cached in (source_hash, imported_modules, library_version, _source_path_or_none):
+    for cached in (source_hash, imported_modules, library_version, _source_path_or_none, package_hash):
         cached.cache_clear()
 
 

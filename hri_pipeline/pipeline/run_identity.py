@@ -1,8 +1,11 @@
 """What identifies a run in MLflow: its key params (robot, scenario, learner, optimizer, seed,
-...) as short params and tags, and, in a ``--multirun``, the sweep it belongs to."""
+...) as short params and tags; the keys of its whole configuration and of the package's code
+(a report reuses a finished run only if both match); and, in a ``--multirun``, the sweep it
+belongs to."""
 
 from __future__ import annotations
 
+import hashlib
 import json
 from typing import Any
 
@@ -14,6 +17,26 @@ KEY_GROUPS = ("learner", "classifier", "optimizer", "executor")
 SWEEP_TAG = "hri.sweep"
 SWEEP_JOB_TAG = "hri.sweep_job"
 OVERRIDES_TAG = "hri.overrides"
+CONFIG_KEY_TAG = "hri.config_key"
+CODE_KEY_TAG = "hri.code_key"
+RUN_ENVIRONMENT = ("tracking", "data_dir", "workers", "executor", "show_progress", "collection.reuse")
+"""Config paths that say where and how a run runs, not what it computes (results do not
+depend on them: same seed, same result, whatever the executor)."""
+
+
+def config_key(cfg: DictConfig) -> str:
+    """A short hash of the resolved configuration, without its ``RUN_ENVIRONMENT``."""
+    from hri_pipeline.pipeline.context_builder import flatten
+
+    kept = {k: v for k, v in flatten(cfg).items() if not any(k == e or k.startswith(f"{e}.") for e in RUN_ENVIRONMENT)}
+    return hashlib.sha256(json.dumps(kept, sort_keys=True, default=str).encode()).hexdigest()[:16]
+
+
+def identity_tags(cfg: DictConfig) -> dict[str, str]:
+    """The run's configuration key and the package's code key."""
+    from hri_pipeline.pipeline.code_fingerprint import package_hash
+
+    return {CONFIG_KEY_TAG: config_key(cfg), CODE_KEY_TAG: package_hash()}
 
 
 def key_params(cfg: DictConfig) -> dict[str, str]:

@@ -14,13 +14,14 @@ from hri_pipeline.pipeline.config_checks import check_config
 from hri_pipeline.pipeline.context import RunContext
 from hri_pipeline.pipeline.context_builder import build_context, flatten
 from hri_pipeline.pipeline.errors import ConfigError, PipelineError, TrackingStoreError
-from hri_pipeline.pipeline.run_identity import key_params, sweep_tags
+from hri_pipeline.pipeline.run_identity import identity_tags, key_params, sweep_tags
 from hri_pipeline.pipeline.scenario_settings import load_scenario
 from hri_pipeline.tracking import TrackingConfigError, TrackingUnavailableError
 
 SCENARIO_HANDLERS = {
     "action_models": "hri_pipeline.pipeline.scenarios.action_models",
     "execution": "hri_pipeline.pipeline.scenarios.execution",
+    "report": "hri_pipeline.pipeline.scenarios.report",
 }
 
 
@@ -65,7 +66,7 @@ def run(cfg: DictConfig) -> None:
     if stale:
         print(f"marked {len(stale)} run(s) of killed processes on this host as KILLED: {', '.join(stale)}", file=sys.stderr)
     identity = key_params(cfg)
-    with ctx.executor, ctx.tracker.run(f"{ctx.robot}/{ctx.scenario}", tags={**identity, **sweep_tags()}):
+    with ctx.executor, ctx.tracker.run(f"{ctx.robot}/{ctx.scenario}", tags={**identity, **identity_tags(cfg), **sweep_tags()}):
         ctx.tracker.log_params({**flatten(cfg), **identity})
         handler(ctx, stages)
 

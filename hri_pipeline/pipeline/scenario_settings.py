@@ -1,12 +1,14 @@
 """The scenario file as one typed structure: what a scenario may say, checked before any work.
 
-Two kinds of scenario exist:
+Three kinds of scenario exist:
 
 - ``action_models``: learn the robot's action models and report the paper's Table I;
 - ``execution``: execute a task (a PDDL problem, one action's random episodes, or letters) in
   two or more named *execution modes* on the same episodes and compare them (Table III,
   Sec. V). A mode says how free parameters are chosen, whether subgoal assertion is on (and
-  with which subgoal spec), and how failure models count.
+  with which subgoal spec), and how failure models count;
+- ``report``: run (or reuse) other scenarios for several seeds and report their figures
+  over the seeds beside the paper's (``pipeline/report``).
 
 ``load_scenario(mapping)`` reads a composed ``scenario`` node (plain values); a misspelt or
 unknown key, a value of the wrong type or out of its range is a ``ConfigError`` naming it.
@@ -227,9 +229,86 @@ class ExecutionScenario:
         return self.episodes if self.episodes is not None else DEFAULT_EPISODES
 
 
-SCENARIO_KINDS: dict[str, type] = {"action_models": ActionModelsScenario, "execution": ExecutionScenario}
+@dataclass(frozen=True)
+class ReportEvaluation:
+    """One scenario run once per report seed: ``python -m hri_pipeline robot=<robot>
+    scenario=<scenario> seed=<seed> <overrides...>``."""
 
-Scenario = ActionModelsScenario | ExecutionScenario
+    robot: str
+    scenario: str
+    overrides: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class ReportRow:
+    """One figure of the report: ``metric`` (an MLflow metric of the evaluation's run) x
+    ``scale`` per seed, beside the paper's figure (``paper``: a number, or the name of a param
+    of the run such as ``scenario.paper.improvement_pct``). ``better`` says which side of the
+    paper's figure meets it; ``n`` and ``p`` name what is shown as the row's n and p."""
+
+    table: str
+    label: str
+    evaluation: str
+    metric: str
+    scale: float = 1.0
+    unit: str = ""
+    paper: float | str | None = None
+    better: Literal["higher", "lower", "none"] = "higher"
+    """``none``: the paper's figure is shown for comparison, not as a target."""
+    n: str | None = None
+    """A metric or a param of the run (e.g. ``robot.actions.goto_pose.n_train``)."""
+    p: str | None = None
+
+
+@dataclass(frozen=True)
+class ReportFigure:
+    """A figure of the paper, taken from the first seed's run of ``evaluation`` (or one of its
+    nested runs): the artifact ``artifact``."""
+
+    label: str
+    evaluation: str
+    artifact: str
+
+
+@dataclass(frozen=True)
+class ReportSettings:
+    seeds: tuple[int, ...] = bounded(NON_NEGATIVE, (0, 1, 2))
+    output_dir: str = "report"
+    """Where report.md and its figures are written (also logged as the report run's artifacts)."""
+    readme: str | None = None
+    """A Markdown file whose section between the report markers is replaced by the report's table."""
+
+    def __post_init__(self) -> None:
+        if not self.seeds or len(set(self.seeds)) != len(self.seeds):
+            raise ValueError(f"report.seeds must list distinct seeds, got {list(self.seeds)}")
+
+
+@dataclass(frozen=True)
+class ReportScenario:
+    """Run every ``evaluations`` entry for every seed of ``report`` (reusing a finished run of
+    the same configuration and code), then report ``rows`` and ``figures``."""
+
+    name: str
+    kind: Literal["report"]
+    stages: tuple[str, ...]
+    evaluations: Mapping[str, ReportEvaluation]
+    rows: tuple[ReportRow, ...]
+    report: ReportSettings = field(default_factory=ReportSettings)
+    figures: tuple[ReportFigure, ...] = ()
+    robots: tuple[str, ...] | None = None
+
+    def __post_init__(self) -> None:
+        for where, items in (("rows", self.rows), ("figures", self.figures)):
+            for i, item in enumerate(items):
+                if item.evaluation not in self.evaluations:
+                    raise ValueError(f"{where}[{i}].evaluation {item.evaluation!r} is not one of the evaluations "
+                                     f"{list(self.evaluations)}")
+
+
+SCENARIO_KINDS: dict[str, type] = {"action_models": ActionModelsScenario, "execution": ExecutionScenario,
+                                   "report": ReportScenario}
+
+Scenario = ActionModelsScenario | ExecutionScenario | ReportScenario
 
 
 def load_scenario(data: Mapping[str, Any]) -> Scenario:

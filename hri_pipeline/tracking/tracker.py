@@ -151,6 +151,23 @@ class Tracker:
     def log_figure(self, figure: Any, artifact_file: str) -> None:
         mlflow.log_figure(figure, artifact_file)
 
+    def log_artifacts(self, local_dir: str | Path, artifact_path: str | None = None) -> None:
+        """Log every file under ``local_dir`` (e.g. a report and its figures)."""
+        mlflow.log_artifacts(str(local_dir), artifact_path)
+
+    def child_runs(self, run_id: str) -> list[Any]:
+        """The runs nested in ``run_id`` (oldest first)."""
+        return self.client.search_runs([self._experiment_id], filter_string=f"tags.`mlflow.parentRunId` = '{run_id}'",
+                                       order_by=["attributes.start_time ASC"])
+
+    def artifact_paths(self, run_id: str, folder: str) -> list[str]:
+        """The artifact files of ``run_id`` directly in ``folder``."""
+        return [f.path for f in self.client.list_artifacts(run_id, folder) if not f.is_dir]
+
+    def download_artifact(self, run_id: str, path: str, destination: str | Path) -> Path:
+        """Copy one artifact of ``run_id`` into the directory ``destination``; returns its local path."""
+        return Path(self.client.download_artifacts(run_id, path, str(destination)))
+
     # ------------------------------------------------------------ datasets
     def log_dataset(
         self, frame: pd.DataFrame, name: str, key: str, context: str, target: str | None = None,
