@@ -240,6 +240,14 @@ class ReportEvaluation:
 
 
 @dataclass(frozen=True)
+class ReportDivisor:
+    """The metric of another evaluation's run of the same seed that a row is divided by."""
+
+    evaluation: str
+    metric: str
+
+
+@dataclass(frozen=True)
 class ReportRow:
     """One figure of the report: ``metric`` (an MLflow metric of the evaluation's run) x
     ``scale`` per seed, beside the paper's figure (``paper``: a number, or the name of a param
@@ -258,6 +266,9 @@ class ReportRow:
     n: str | None = None
     """A metric or a param of the run (e.g. ``robot.actions.goto_pose.n_train``)."""
     p: str | None = None
+    divide_by: ReportDivisor | None = None
+    """Show the metric relative to another evaluation's (e.g. the real-robot proxy's MAE over
+    the simulated Pioneer's)."""
 
 
 @dataclass(frozen=True)
@@ -298,11 +309,12 @@ class ReportScenario:
     robots: tuple[str, ...] | None = None
 
     def __post_init__(self) -> None:
-        for where, items in (("rows", self.rows), ("figures", self.figures)):
-            for i, item in enumerate(items):
-                if item.evaluation not in self.evaluations:
-                    raise ValueError(f"{where}[{i}].evaluation {item.evaluation!r} is not one of the evaluations "
-                                     f"{list(self.evaluations)}")
+        named = [(f"rows[{i}]", r.evaluation) for i, r in enumerate(self.rows)]
+        named += [(f"rows[{i}].divide_by", r.divide_by.evaluation) for i, r in enumerate(self.rows) if r.divide_by]
+        named += [(f"figures[{i}]", f.evaluation) for i, f in enumerate(self.figures)]
+        for where, evaluation in named:
+            if evaluation not in self.evaluations:
+                raise ValueError(f"{where}.evaluation {evaluation!r} is not one of the evaluations {list(self.evaluations)}")
 
 
 SCENARIO_KINDS: dict[str, type] = {"action_models": ActionModelsScenario, "execution": ExecutionScenario,

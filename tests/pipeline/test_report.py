@@ -54,6 +54,14 @@ def test_n_and_p_come_from_metrics_or_params():
     assert f.n == (1100, 1100) and f.p == (0.01, 0.02)
 
 
+def test_a_row_divided_by_another_evaluation_is_the_per_seed_ratio():
+    from hri_pipeline.pipeline.scenario_settings import ReportDivisor
+
+    proxy, simulated = runs([0.9, 1.2]), runs([0.3, 0.4])
+    f = row_figures(row(divide_by=ReportDivisor("sim", "m")), proxy, simulated)
+    assert f.values == pytest.approx((3.0, 3.0))
+
+
 def test_a_missing_metric_or_param_is_an_error_naming_it():
     with pytest.raises(ConfigError, match="no metric 'nope'.*it has: m"):
         row_figures(row(metric="nope"), runs([1.0]))

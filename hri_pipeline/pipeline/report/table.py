@@ -71,12 +71,16 @@ def paper_figure(row: ReportRow, run: EvaluationRun) -> float | None:
     return float(run.params[row.paper])
 
 
-def row_figures(row: ReportRow, runs: Sequence[EvaluationRun]) -> RowFigures:
-    """The row over ``runs`` (one per seed, all of the row's evaluation)."""
+def row_figures(row: ReportRow, runs: Sequence[EvaluationRun], divisors: Sequence[EvaluationRun] = ()) -> RowFigures:
+    """The row over ``runs`` (one per seed, all of the row's evaluation), divided by the
+    ``divisors`` (the same seeds' runs of ``row.divide_by``'s evaluation) if it has one."""
+    values = [row.scale * metric(r, row.metric, row) for r in runs]
+    if row.divide_by is not None:
+        values = [v / metric(d, row.divide_by.metric, row) for v, d in zip(values, divisors, strict=True)]
     return RowFigures(
         row=row,
         seeds=tuple(r.seed for r in runs),
-        values=tuple(row.scale * metric(r, row.metric, row) for r in runs),
+        values=tuple(values),
         n=tuple(int(count(r, row.n, row)) for r in runs) if row.n else (),
         p=tuple(metric(r, row.p, row) for r in runs) if row.p else (),
         paper=paper_figure(row, runs[0]),
@@ -85,4 +89,4 @@ def row_figures(row: ReportRow, runs: Sequence[EvaluationRun]) -> RowFigures:
 
 def report_rows(rows: Sequence[ReportRow], runs: Mapping[str, Sequence[EvaluationRun]]) -> list[RowFigures]:
     """Every row, over the runs of its evaluation."""
-    return [row_figures(row, runs[row.evaluation]) for row in rows]
+    return [row_figures(row, runs[row.evaluation], runs[row.divide_by.evaluation] if row.divide_by else ()) for row in rows]
