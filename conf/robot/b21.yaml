@@ -25,6 +25,8 @@ world:
                                       # further out, base and shoulder accelerate slower
   cup_sensing_sigma_m: 0.005         # pick_up reaches for the cup where it sees it (per-axis noise of a
                                       # tabletop RGB-D localisation), not where the plan put it
+  wheel_track_m: 0.4                 # energy (sim.energy): the synchro drive counted as two wheel drives
+  rolling_resistance: 0.02           # this far apart, rolling against 2 % of the 120 kg base's weight
   physics_hz: 60.0
   control_hz: 20.0
 navigation:             # the kitchen's path planner: the navigate skill's and its feature space's

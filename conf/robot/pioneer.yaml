@@ -22,6 +22,8 @@ world:
   robot_radius_m: 0.25
   ball_radius_m: 0.11
   ball_mass_kg: 0.45
+  wheel_track_m: 0.33     # energy (sim.energy): two wheel drives about the Pioneer I's track apart,
+  rolling_resistance: 0.02  # rolling against 2 % of the weight (rubber wheels on carpet: 0.01-0.03)
   physics_hz: 120.0
   control_hz: 20.0
   noise:

@@ -199,6 +199,7 @@ class PowerCubeArmWorld(SimWorld):
         else:
             (_, qd1, *_), (_, qd2, *_) = self._get_joint_states(self.arm, self.joint_indices)
         forces = [t1 - self._damping[0] * qd1, t2 - self._damping[1] * qd2]
+        self.add_energy((abs(t1 * qd1) + abs(t2 * qd2)) * self.dt_control_s)  # the motors' work (sim.energy), held over the period
         for _ in range(self.substeps_per_control):
             self._set_motor(self.arm, self.joint_indices, self._torque_mode, forces=forces)
             self.step_physics()

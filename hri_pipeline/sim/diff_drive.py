@@ -15,6 +15,7 @@ from typing import Callable, Protocol, Sequence
 
 import numpy as np
 
+from hri_pipeline.sim.energy import WheelDrive
 from hri_pipeline.sim.noise import BaseNoise, PoseSensor
 
 
@@ -35,9 +36,12 @@ class DriveLimits:
 class DiffDriveActuator:
     """Wheel-speed state of the base; ``substep`` ramps it towards the (delayed) command."""
 
-    def __init__(self, limits: DriveLimits, noise: BaseNoise) -> None:
+    def __init__(self, limits: DriveLimits, noise: BaseNoise, drive: WheelDrive | None = None) -> None:
         self.limits = limits
         self.noise = noise
+        self.drive = drive
+        self.substep_work_j = 0.0
+        """The wheel drives' work during the last ``substep`` (0 without a ``drive``)."""
         self.reset(0.0, 0.0)
 
     def reset(self, v_mps: float, omega_radps: float = 0.0) -> None:
@@ -68,8 +72,12 @@ class DiffDriveActuator:
         """Ramp wheel speeds for one physics substep; return the body (v, omega) after slip."""
         lim = self.limits
         v_t, w_t = self._target
-        self.v_mps += _clamp(v_t - self.v_mps, lim.a_max_mps2 * dt_s)
-        self.omega_radps += _clamp(w_t - self.omega_radps, lim.alpha_max_radps2 * dt_s)
+        dv = _clamp(v_t - self.v_mps, lim.a_max_mps2 * dt_s)
+        dw = _clamp(w_t - self.omega_radps, lim.alpha_max_radps2 * dt_s)
+        self.v_mps += dv
+        self.omega_radps += dw
+        if self.drive is not None:
+            self.substep_work_j = self.drive.power_w(self.v_mps, self.omega_radps, dv / dt_s, dw / dt_s) * dt_s
         grip = 1.0 - min(max(self.slip, 0.0), 0.5)
         return self.v_mps * grip, self.omega_radps * grip
 
@@ -104,6 +112,8 @@ class DrivenWorld(Protocol):
 
     def step_physics(self) -> None: ...
 
+    def add_energy(self, joules: float) -> None: ...
+
 
 def drive_base(
     world: DrivenWorld,
@@ -129,6 +139,7 @@ def drive_base(
         _, orn = c.getBasePositionAndOrientation(body_id)  # type: ignore[attr-defined]
         phi = yaw_of(orn)
         v, omega = actuator.substep(dt)
+        world.add_energy(actuator.substep_work_j)
         c.resetBaseVelocity(body_id, (v * math.cos(phi), v * math.sin(phi), 0.0), (0.0, 0.0, omega))  # type: ignore[attr-defined]
         world.step_physics()
         if contact is not None and not touched:

@@ -37,6 +37,7 @@ from hri_pipeline.sim.b21 import (
     load_b21,
 )
 from hri_pipeline.sim.diff_drive import DiffDriveActuator, DriveLimits, drive_base, planar_state
+from hri_pipeline.sim.energy import WheelDrive, joint_power_w
 from hri_pipeline.sim.noise import BaseNoise, PoseSensor
 from hri_pipeline.sim.soccer import RobotState
 from hri_pipeline.sim.world import SimWorld
@@ -117,6 +118,8 @@ class KitchenWorld(SimWorld):
         cup_mass_kg: float = 0.25,
         grasp_height_m: float = 0.075,
         cup_sensing_sigma_m: float = 0.005,
+        wheel_track_m: float = 0.4,
+        rolling_resistance: float = 0.02,
         noise: Mapping[str, Any] | BaseNoise | None = None,
         arm_noise: ArmNoise | None = None,
         physics_hz: float = 60.0,
@@ -139,7 +142,9 @@ class KitchenWorld(SimWorld):
         self.cup_sensing_sigma_m = float(cup_sensing_sigma_m)
         self.arm_noise = arm_noise if arm_noise is not None else ArmNoise()
         self.limits = DriveLimits(v_max_mps, a_max_mps2, omega_max_radps, alpha_max_radps2)
-        self.actuator = DiffDriveActuator(self.limits, self.noise)
+        self.actuator = DiffDriveActuator(
+            self.limits, self.noise, WheelDrive(self.geometry.base_mass_kg, wheel_track_m, self.geometry.base_radius_m, rolling_resistance)
+        )
         self.sensor = PoseSensor(self.noise)
         self.cup_radius_m = float(cup_radius_m)
         self.cup_height_m = float(cup_height_m)
@@ -389,6 +394,8 @@ class KitchenWorld(SimWorld):
             self._servo([a + b for a, b in zip(q_targets[i], e)], qd_targets[i], self._gain)
             c.resetBaseVelocity(robot, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
             self.step_physics()
+        states = c.getJointStates(robot, self.arm_joints)  # the servos' torques over the period (sim.energy)
+        self.add_energy(joint_power_w([s[3] for s in states], [s[1] for s in states]) * self.dt_control_s)
         return self.robot_touches_table()
 
     def _configured_pose(self, field: str, tool_m: Sequence[float], seed_q_rad: Sequence[float]) -> tuple[float, ...]:

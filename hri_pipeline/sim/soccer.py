@@ -18,6 +18,7 @@ import numpy as np
 import pybullet as p
 
 from hri_pipeline.sim.diff_drive import DiffDriveActuator, DriveLimits, drive_base, planar_state
+from hri_pipeline.sim.energy import WheelDrive
 from hri_pipeline.sim.noise import BaseNoise, PoseSensor
 from hri_pipeline.sim.world import SimWorld
 
@@ -69,6 +70,8 @@ class SoccerWorld(SimWorld):
         ball_radius_m: float = 0.11,
         ball_mass_kg: float = 0.45,
         ball_rolling_friction: float = 0.005,
+        wheel_track_m: float = 0.33,
+        rolling_resistance: float = 0.02,
         noise: Mapping[str, Any] | BaseNoise | None = None,
         physics_hz: float = 120.0,
         control_hz: float = 20.0,
@@ -83,7 +86,9 @@ class SoccerWorld(SimWorld):
         self.bar_length_m = float(bar_length_m)
         self.noise = BaseNoise.from_config(noise)
         self.limits = DriveLimits(v_max_mps, a_max_mps2, omega_max_radps, alpha_max_radps2)
-        self.actuator = DiffDriveActuator(self.limits, self.noise)
+        self.actuator = DiffDriveActuator(
+            self.limits, self.noise, WheelDrive(robot_mass_kg, wheel_track_m, robot_radius_m, rolling_resistance)
+        )
         self.sensor = PoseSensor(self.noise)
         self._base_z_m = 0.5 * self.CHASSIS_HEIGHT_M
 

@@ -91,6 +91,7 @@ class SimWorld:
         )
         self.client.setGravity(0.0, 0.0, -gravity_mps2)
         self._physics_steps = 0
+        self._energy_j = 0.0
         self._baseline_state: int | None = None
         self._closed = False
 
@@ -110,6 +111,19 @@ class SimWorld:
 
     def reset_clock(self) -> None:
         self._physics_steps = 0
+
+    @property
+    def energy_j(self) -> float:
+        """Energy the robot's drives spent since ``reset_energy`` (J; see ``sim.energy``)."""
+        return self._energy_j
+
+    def reset_energy(self) -> None:
+        """Start metering afresh (a skill does at the start of its episode, so what it reports
+        does not depend on what ran before, not even in the last bit)."""
+        self._energy_j = 0.0
+
+    def add_energy(self, joules: float) -> None:
+        self._energy_j += joules
 
     # -- stepping --------------------------------------------------------------------------
     def step_physics(self) -> None:

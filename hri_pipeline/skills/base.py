@@ -31,7 +31,8 @@ FAILURE_UNREACHABLE = "unreachable"
 class Outcome:
     """What executing a skill once produced.
 
-    ``duration_s`` is simulated time until the goal was reached (or until failure).
+    ``duration_s`` is simulated time until the goal was reached (or until failure);
+    ``energy_j`` the energy the robot's drives spent meanwhile (``sim.energy``).
     ``failure`` is ``None`` on success, else one of the ``FAILURE_*`` causes.
     ``trajectory`` optionally holds one row per controller tick (columns in
     ``trajectory_columns``). ``final_state`` is the observed state at the end (same keys as
@@ -44,6 +45,7 @@ class Outcome:
     final_state: Mapping[str, float] = field(default_factory=dict)
     trajectory: np.ndarray | None = None
     trajectory_columns: tuple[str, ...] = ()
+    energy_j: float = 0.0
 
     def __post_init__(self) -> None:
         if self.success and self.failure is not None:
@@ -52,6 +54,8 @@ class Outcome:
             raise ValueError("failed outcome needs a failure cause")
         if not np.isfinite(self.duration_s) or self.duration_s < 0:
             raise ValueError(f"duration_s must be finite and >= 0, got {self.duration_s}")
+        if not np.isfinite(self.energy_j) or self.energy_j < 0:
+            raise ValueError(f"energy_j must be finite and >= 0, got {self.energy_j}")
 
 
 @runtime_checkable

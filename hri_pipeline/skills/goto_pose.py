@@ -35,6 +35,11 @@ class MobileBaseWorld(Protocol):
     def time_s(self) -> float: ...
 
     @property
+    def energy_j(self) -> float: ...
+
+    def reset_energy(self) -> None: ...
+
+    @property
     def dt_control_s(self) -> float: ...
 
     def reset_episode(self) -> None: ...
@@ -82,6 +87,7 @@ def run_pose_episode(
     or ``timeout_s`` of simulated time passed."""
     world.begin_episode(rng)
     start_s = world.time_s
+    world.reset_energy()
     controller.reset(world.robot_state().v)
     rows: list[tuple[float, ...]] = []
     failure: str | None = None
@@ -112,6 +118,7 @@ def run_pose_episode(
         final_state=dict(state),
         trajectory=np.asarray(rows, dtype=float) if record_trajectory else None,
         trajectory_columns=TRAJECTORY_COLUMNS if record_trajectory else (),
+        energy_j=world.energy_j,
     )
 
 

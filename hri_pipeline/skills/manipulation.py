@@ -238,6 +238,7 @@ class _ManipulationSkill:
         check_params(self, params)
         world.begin_episode(rng)
         start_s = world.time_s
+        world.reset_energy()
         failure = self._run(world, params, rng)
         return self._outcome(world, start_s, failure)
 
@@ -250,6 +251,7 @@ class _ManipulationSkill:
             success=failure is None,
             failure=failure,
             final_state=self.start_state(world),
+            energy_j=world.energy_j,
         )
 
 

@@ -99,12 +99,13 @@ class Reach:
         n_ticks = int(np.ceil(self.timeout_s / dt - 1e-9))
         q_ref, qd_ref, qdd_ref = self._reference(world, plan, np.arange(n_ticks) * dt)
         integral = [0.0, 0.0]
+        world.reset_energy()
         rows: list[list[float]] | None = [] if record_trajectory else None
         for k in range(n_ticks + 1):
             if rows is not None:
                 rows.append([k * dt, *q, *qd])
             if self._arrived(q, qd, q_goal, qd_goal):
-                return self._outcome(k * dt, None, q, qd, rows)
+                return self._outcome(k * dt, None, q, qd, rows, world.energy_j)
             if k == n_ticks:
                 break
             qdd_cmd = [0.0, 0.0]
@@ -114,7 +115,7 @@ class Reach:
                 qdd_cmd[j] = qdd_ref[j][k] + kp * e + kd * (qd_ref[j][k] - qd[j]) + ki * integral[j]
             world.step_torque(world.inverse_dynamics(q, qd, qdd_cmd), rng)
             q, qd = world.measure_joints(rng)
-        return self._outcome(n_ticks * dt, FAILURE_TIMEOUT, q, qd, rows)
+        return self._outcome(n_ticks * dt, FAILURE_TIMEOUT, q, qd, rows, world.energy_j)
 
     # -- helpers ---------------------------------------------------------------------------
     @staticmethod
@@ -173,6 +174,7 @@ class Reach:
         q: list[float],
         qd: list[float],
         rows: list[list[float]] | None,
+        energy_j: float = 0.0,
     ) -> Outcome:
         return Outcome(
             duration_s=float(duration_s),
@@ -181,4 +183,5 @@ class Reach:
             final_state=Reach._state_dict(q, qd),
             trajectory=None if rows is None else np.asarray(rows, dtype=float),
             trajectory_columns=TRAJECTORY_COLUMNS if rows is not None else (),
+            energy_j=energy_j,
         )
