@@ -107,8 +107,9 @@ def run_parallel(
 
 
 def outcomes_table(results: Sequence[tuple[int, str, ChainOutcome]]) -> pd.DataFrame:
-    """One row per (episode, mode): total observed and predicted duration, success, the first
-    failure's cause, steps run, subgoals asserted, refinement time and relaxations."""
+    """One row per (episode, mode): total observed and predicted duration, energy spent,
+    success, the first failure's cause, steps run, subgoals asserted, refinement time and
+    relaxations."""
     rows = []
     for episode, mode, outcome in results:
         rows.append(
@@ -117,6 +118,7 @@ def outcomes_table(results: Sequence[tuple[int, str, ChainOutcome]]) -> pd.DataF
                 "mode": mode,
                 "duration_s": outcome.duration_s,
                 "predicted_s": outcome.predicted_s,
+                "energy_j": outcome.energy_j,
                 "success": outcome.success,
                 "failure": outcome.failure,
                 "n_steps": len(outcome.steps),
@@ -125,6 +127,7 @@ def outcomes_table(results: Sequence[tuple[int, str, ChainOutcome]]) -> pd.DataF
                 "relaxations": int(sum(s.relaxations for s in outcome.steps)),
                 **{f"step{s.step}_{s.skill}_observed_s": s.observed_s for s in outcome.steps},
                 **{f"step{s.step}_{s.skill}_predicted_s": s.predicted_s for s in outcome.steps},
+                **{f"step{s.step}_{s.skill}_observed_j": s.observed_j for s in outcome.steps},
                 **{f"free.{k}": v for k, v in outcome.free_values.items()},
             }
         )

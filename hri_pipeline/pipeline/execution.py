@@ -36,6 +36,8 @@ class StepRecord:
     """How often the failure models' checks were relaxed to find a valid choice."""
     inserted: bool = False
     """Whether the step is the leg to an asserted subgoal."""
+    observed_j: float = 0.0
+    """The energy the step's drives spent (``Outcome.energy_j``)."""
 
 
 @dataclass(frozen=True)
@@ -54,6 +56,10 @@ class ChainOutcome:
     @property
     def duration_s(self) -> float:
         return float(sum(s.observed_s for s in self.steps))
+
+    @property
+    def energy_j(self) -> float:
+        return float(sum(s.observed_j for s in self.steps))
 
     @property
     def predicted_s(self) -> float:
@@ -110,7 +116,7 @@ def execute_plan(
         outcome = skill.execute(world, params, noise_rng, record_trajectory=record_trajectory)
         fixed.update({name: float(values[j]) for j, name in enumerate(current.plan.free_names) if name in step.free.values()})
         records.append(StepRecord(k, step.skill, predicted, outcome.duration_s, outcome.success, outcome.failure or "",
-                                  choice.wall_time_s, params, choice.relaxations, current.inserted[k]))
+                                  choice.wall_time_s, params, choice.relaxations, current.inserted[k], outcome.energy_j))
         trajectories.append(outcome.trajectory)
         if not outcome.success:
             break

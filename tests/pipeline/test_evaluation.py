@@ -48,6 +48,8 @@ def test_same_results_for_one_and_two_workers():
     two = outcomes_table(run_parallel(SETUP, jobs(), executor=LocalExecutor(2), label="t", show_progress=False, batch=1))
     pd.testing.assert_frame_equal(one.drop(columns="refine_wall_s"), two.drop(columns="refine_wall_s"))
     assert one["success"].all()
+    steps = one.filter(like="_observed_j")  # every step's drives spent energy, summed per episode
+    assert (steps.fillna(1.0).to_numpy() > 0).all() and np.allclose(steps.sum(axis=1), one["energy_j"])
 
 
 def test_refined_waypoint_velocities_draw_faster_than_stopping():
