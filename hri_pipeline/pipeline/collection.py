@@ -15,9 +15,10 @@ import math
 import os
 import sys
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Mapping, Sequence
+from typing import Any, Callable, Iterable, Iterator, Mapping, Sequence
 
 import numpy as np
 import pandas as pd
@@ -26,7 +27,7 @@ from hydra.utils import get_class, instantiate
 from hri_pipeline.executors import Executor
 from hri_pipeline.pipeline.code_fingerprint import fingerprints, target_modules
 from hri_pipeline.pipeline.progress import Progress
-from hri_pipeline.pipeline.sampling import Distribution, episode_rng, parse_sampler, sample_parameters
+from hri_pipeline.pipeline.sampling import SPLITS, Distribution, parse_sampler, sample_parameters
 
 MAX_DRAWS = 1000
 
@@ -50,6 +51,8 @@ class CollectionSpec:
     seed: int
     chunk_size: int = 50
     extra: Mapping[str, Any] = field(default_factory=dict)
+    code_modules: tuple[str, ...] = ()
+    """Further modules whose code shapes the dataset (e.g. active collection's committee)."""
 
     def __post_init__(self) -> None:
         if self.chunk_size < 1:
@@ -73,7 +76,7 @@ class CollectionSpec:
     def code(self) -> dict[str, str]:
         """Fingerprints of the code that produces the episodes: the skill's and the world's
         modules, the sampler and what they import of hri_pipeline (noise, controllers, ...)."""
-        return fingerprints(target_modules({"world": self.world, "skill": self.skill}) + list(DATA_MODULES))
+        return fingerprints(target_modules({"world": self.world, "skill": self.skill}) + list(DATA_MODULES) + list(self.code_modules))
 
     def key(self) -> str:
         """A content hash of configuration and code: same spec and code -> same key -> the same
@@ -88,15 +91,23 @@ def content_key(payload: Mapping[str, Any]) -> str:
 
 def run_chunk(spec: CollectionSpec, split: str, chunk: int, n_episodes: int) -> pd.DataFrame:
     """Execute the episodes of one chunk in a fresh world; one row per episode."""
-    world = instantiate(dict(spec.world), _convert_="all")
-    skill = instantiate(dict(spec.skill), _convert_="all")
-    distributions = parse_sampler(spec.sampler, tuple(skill.parameter_names))
     start = chunk * spec.chunk_size
     stop = min(start + spec.chunk_size, n_episodes)
+    return run_episodes(spec, [(index, episode_entropy(spec.seed, split, index)) for index in range(start, stop)])
+
+
+def episode_entropy(seed: int, split: str, index: int) -> tuple[int, ...]:
+    """The seed words of episode ``index`` of ``split`` (``episode_rng``'s generator)."""
+    return (seed, SPLITS[split], index)
+
+
+def run_episodes(spec: CollectionSpec, episodes: Sequence[tuple[int, Sequence[int]]]) -> pd.DataFrame:
+    """Execute ``(episode id, seed words)`` pairs in a fresh world, one row per episode: each
+    episode's task context and noise come from one generator seeded by its words."""
     rows = []
-    try:
-        for index in range(start, stop):
-            rng = episode_rng(spec.seed, split, index)
+    with _world_and_skill(spec) as (world, skill, distributions):
+        for index, entropy in episodes:
+            rng = np.random.default_rng(np.random.SeedSequence(list(entropy)))
             params = draw_episode(skill, world, distributions, rng)
             outcome = skill.execute(world, params, rng)
             rows.append(
@@ -108,9 +119,18 @@ def run_chunk(spec: CollectionSpec, split: str, chunk: int, n_episodes: int) -> 
                     "failure": outcome.failure or "",
                 }
             )
+    return pd.DataFrame(rows)
+
+
+@contextmanager
+def _world_and_skill(spec: CollectionSpec) -> Iterator[tuple[Any, Any, tuple[Distribution, ...]]]:
+    """A fresh world, the skill and its sampler's distributions; the world is closed after."""
+    world = instantiate(dict(spec.world), _convert_="all")
+    skill = instantiate(dict(spec.skill), _convert_="all")
+    try:
+        yield world, skill, parse_sampler(spec.sampler, tuple(skill.parameter_names))
     finally:
         world.close()
-    return pd.DataFrame(rows)
 
 
 def draw_episode(skill: Any, world: Any, distributions: tuple[Distribution, ...], rng: np.random.Generator) -> dict[str, float]:
@@ -128,13 +148,14 @@ def draw_episode(skill: Any, world: Any, distributions: tuple[Distribution, ...]
 def draw_episodes(spec: CollectionSpec, split: str, ids: Sequence[int]) -> list[dict[str, float]]:
     """The task contexts of episodes ``ids`` of ``split``, drawn as collection draws them
     (valid starts only), without running them: e.g. the evaluation's random approaches."""
-    world = instantiate(dict(spec.world), _convert_="all")
-    skill = instantiate(dict(spec.skill), _convert_="all")
-    distributions = parse_sampler(spec.sampler, tuple(skill.parameter_names))
-    try:
-        return [draw_episode(skill, world, distributions, episode_rng(spec.seed, split, i)) for i in ids]
-    finally:
-        world.close()
+    return draw_contexts(spec, [episode_entropy(spec.seed, split, i) for i in ids])
+
+
+def draw_contexts(spec: CollectionSpec, entropies: Sequence[Sequence[int]]) -> list[dict[str, float]]:
+    """The task contexts that generators seeded by ``entropies`` draw (valid starts only), as
+    ``run_episodes`` draws them before executing."""
+    with _world_and_skill(spec) as (world, skill, distributions):
+        return [draw_episode(skill, world, distributions, np.random.default_rng(np.random.SeedSequence(list(e)))) for e in entropies]
 
 
 class ChunkStore:
@@ -230,27 +251,35 @@ def collect(
         raise ValueError(f"n_episodes must be >= 1, got {n_episodes}")
     store = ChunkStore(data_dir, spec, split)
     chunks = range(math.ceil(n_episodes / spec.chunk_size))
-    todo = list(chunks) if not reuse_chunks else [c for c in chunks if _stale(store, c, store.episodes(c, n_episodes))]
+    todo = list(chunks) if not reuse_chunks else [c for c in chunks if stale(store, c, store.episodes(c, n_episodes))]
     progress = Progress(
         f"collect {spec.action}/{split}",
         total=n_episodes,
         done=n_episodes - sum(len(store.episodes(c, n_episodes)) for c in todo),
         enabled=show_progress,
     )
-    started = time.perf_counter()
-    simulated_s = 0.0
     if todo:
-        for chunk, frame in executor.map_unordered(_indexed_chunk, [(spec, split, c, n_episodes) for c in todo]):
-            store.write(chunk, frame)
-            simulated_s += float(frame["duration_s"].sum())
-            progress.advance(len(frame), f"{simulated_s / max(time.perf_counter() - started, 1e-9):.0f} sim-s/s")
-            if on_chunk is not None:
-                on_chunk(chunk)
+        write_chunks(store, executor.map_unordered(_indexed_chunk, [(spec, split, c, n_episodes) for c in todo]), progress, on_chunk)
     progress.close()
     return store.read(chunks).sort_values("episode", ignore_index=True)
 
 
-def _stale(store: ChunkStore, chunk: int, episodes: range) -> bool:
+def write_chunks(
+    store: ChunkStore, results: Iterable[tuple[int, pd.DataFrame]], progress: Progress, on_chunk: Callable[[int], None] | None = None
+) -> None:
+    """Write each ``(chunk, frame)`` as it finishes, advancing ``progress`` (with the simulated
+    seconds per wall second) and calling ``on_chunk`` after each."""
+    started = time.perf_counter()
+    simulated_s = 0.0
+    for chunk, frame in results:
+        store.write(chunk, frame)
+        simulated_s += float(frame["duration_s"].sum())
+        progress.advance(len(frame), f"{simulated_s / max(time.perf_counter() - started, 1e-9):.0f} sim-s/s")
+        if on_chunk is not None:
+            on_chunk(chunk)
+
+
+def stale(store: ChunkStore, chunk: int, episodes: Sequence[int]) -> bool:
     """True if the chunk must be collected (again); warns unless it is missing or partial."""
     problem = store.problem(chunk, episodes)
     if problem not in (None, MISSING, PARTIAL):
