@@ -24,6 +24,14 @@ collection:
   patience: 2           # with until_stable: stable rounds needed
   reuse: auto           # auto: reuse tracked data/models only if config and code match; never: always
                         # collect and train anew; any: reuse whatever matches the config (warns if its code differs)
+  strategy: random      # how training episodes are chosen: random (i.i.d. from the action's sampler) or active
+                        # (rounds where a bootstrap committee of the learner disagrees most); tests stay random
+  active:               # with strategy=active (see README, "Active experience collection")
+    initial_episodes: 50  # the first random training episodes, on which the first committee is fitted
+    batch_episodes: 25    # episodes chosen per round
+    pool_size: 500        # candidate task contexts drawn from the action's sampler per round
+    committee_size: 8     # bootstrap models (the run's learner) whose disagreement ranks the candidates
+    selection: proportional  # proportional: draw episodes with probability ~ disagreement; greedy: the most disagreed
 
 hydra:
   job:

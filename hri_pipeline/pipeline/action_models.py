@@ -8,6 +8,7 @@ reuses the tracked dataset and only trains.
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from dataclasses import dataclass
 from typing import Any, Mapping
@@ -19,7 +20,8 @@ from hydra.utils import instantiate
 from hri_pipeline.models import rules_text
 from hri_pipeline.pipeline import plots
 from hri_pipeline.pipeline.code_fingerprint import fingerprints, target_modules
-from hri_pipeline.pipeline.collection import collect, content_key
+from hri_pipeline.pipeline.active_collection import active_spec, collect_active
+from hri_pipeline.pipeline.collection import CollectionSpec, collect, content_key
 from hri_pipeline.pipeline.context import ActionSpec, RunContext
 from hri_pipeline.pipeline.errors import MissingModelError
 from hri_pipeline.pipeline.locks import model_lock
@@ -71,9 +73,21 @@ def model_identity(spec: ActionSpec, config: Mapping[str, Any], estimator: Mappi
 
 
 def duration_model_identity(ctx: RunContext, spec: ActionSpec) -> Identity:
-    settings = {k: v for k, v in vars(ctx.collection).items() if k != "reuse"}
-    return model_identity(spec, {"n_train": spec.n_train, "features": spec.features, "learner": ctx.learner,
-                                      "until_stable": ctx.collection.until_stable and settings}, ctx.learner)
+    """A duration model's identity; with ``collection.strategy=active`` its dataset's is the
+    active collection's (strategy, settings, committee and their code)."""
+    trained_on = dataclasses.replace(spec, collection=training_collection(ctx, spec, active=is_active(ctx)))
+    return model_identity(trained_on, {"n_train": spec.n_train, "features": spec.features, "learner": ctx.learner,
+                                       "until_stable": ctx.collection.until_stable and ctx.collection.identity()}, ctx.learner)
+
+
+def is_active(ctx: RunContext) -> bool:
+    return ctx.collection.strategy == "active"
+
+
+def training_collection(ctx: RunContext, spec: ActionSpec, active: bool) -> CollectionSpec:
+    """The collection of ``spec``'s training episodes: random, or active (a committee of the
+    run's learner over the action's features chooses them)."""
+    return active_spec(spec.collection, ctx.collection.active, ctx.learner, spec.features) if active else spec.collection
 
 
 def find_model(ctx: RunContext, name: str, identity: Identity) -> tuple[Any, str, dict[str, float]] | None:
@@ -97,15 +111,20 @@ def require_training_allowed(ctx: RunContext, name: str, key: str) -> None:
         )
 
 
-def obtain_dataset(ctx: RunContext, spec: ActionSpec, split: str, n_episodes: int) -> tuple[pd.DataFrame, bool]:
-    """The first ``n_episodes`` of ``split``: from MLflow when tracked, else collected and logged."""
-    name = f"{spec.name}_{split}"
-    identity = Identity(content_key({"collection": spec.collection.config_key(), "split": split, "n": n_episodes}), spec.collection.code())
+def obtain_dataset(ctx: RunContext, spec: ActionSpec, split: str, n_episodes: int, active: bool = False) -> tuple[pd.DataFrame, bool]:
+    """The first ``n_episodes`` of ``split``: from MLflow when tracked, else collected and logged.
+    ``active``: training episodes chosen by active collection (``<action>_train_active``)."""
+    if active and split != "train":
+        raise ValueError(f"active collection chooses training episodes; the {split} split stays random")
+    collection = training_collection(ctx, spec, active)
+    name = f"{spec.name}_{split}" + ("_active" if active else "")
+    identity = Identity(content_key({"collection": collection.config_key(), "split": split, "n": n_episodes}), collection.code())
     tracked, identity = reuse_tracked(ctx.collection.reuse, f"dataset {name}", identity,
                             lambda **key: ctx.tracker.find_dataset(name, **key),
                             lambda config_key: ctx.tracker.dataset_code(name, config_key), "collecting anew")
-    frame = tracked if tracked is not None else collect(
-        spec.collection, split, n_episodes, ctx.data_dir, ctx.executor, ctx.show_progress, reuse_chunks=ctx.collection.reuse != "never")
+    collector = collect_active if active else collect
+    frame = tracked if tracked is not None else collector(
+        collection, split, n_episodes, ctx.data_dir, ctx.executor, ctx.show_progress, reuse_chunks=ctx.collection.reuse != "never")
     ctx.tracker.log_dataset(frame, name, identity.key, context="training" if split == "train" else split, target="duration_s",
                             config_key=identity.config_key, code=identity.code)
     return frame, tracked is not None
@@ -154,7 +173,7 @@ def _ensure_duration_model(ctx: RunContext, spec: ActionSpec) -> TrainedModel:
             for s in stable_scores:
                 ctx.tracker.log_metrics({"collect/stability_mae_s": s.mae_s}, step=s.n_train)
         else:
-            train, _ = obtain_dataset(ctx, spec, "train", spec.n_train)
+            train, _ = obtain_dataset(ctx, spec, "train", spec.n_train, active=is_active(ctx))
 
         started = time.perf_counter()
         model = fit_duration_model(learner, features, train)

@@ -14,6 +14,7 @@ from typing import Any, Iterator, Mapping
 
 from omegaconf import DictConfig, OmegaConf
 
+from hri_pipeline.pipeline.active_collection import STRATEGIES
 from hri_pipeline.pipeline.errors import ConfigError
 from hri_pipeline.pipeline.reuse import REUSE_POLICIES
 
@@ -58,6 +59,7 @@ RULES = (
     Rule("collection.patience", int, 1),
     Rule("collection.tolerance", float, 0, exclusive_minimum=True),
     Rule("collection.reuse", str, choices=REUSE_POLICIES),
+    Rule("collection.strategy", str, choices=STRATEGIES),
     Rule("robot.actions.*.n_train", int, 1),
     Rule("robot.actions.*.n_test", int, 1),
     Rule("robot.world.*_mps", float, 0, exclusive_minimum=True),

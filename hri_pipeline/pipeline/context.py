@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 from typing import Any, Mapping
 
 from hri_pipeline.executors import Executor
+from hri_pipeline.pipeline.active_collection import ActiveSettings
 from hri_pipeline.pipeline.collection import CollectionSpec
 from hri_pipeline.pipeline.errors import ConfigError
 from hri_pipeline.tracking import Tracker
@@ -43,6 +44,19 @@ class CollectionSettings:
     patience: int = 2
     reuse: str = "auto"
     """``auto`` | ``never`` | ``any``: which tracked datasets and models a run reuses (``reuse``)."""
+    strategy: str = "random"
+    """``random`` | ``active``: how training episodes are chosen (the test split is always random)."""
+    active: ActiveSettings = field(default_factory=ActiveSettings)
+
+    def __post_init__(self) -> None:
+        if self.strategy == "active" and self.until_stable:
+            raise ValueError("collection.until_stable=true and collection.strategy=active cannot be combined: "
+                             "active collection grows its training set in its own rounds")
+
+    def identity(self) -> dict[str, Any]:
+        """The settings that shape a duration model trained with ``until_stable`` (as before
+        strategies existed, so a random strategy's model keys stay the same)."""
+        return {k: v for k, v in vars(self).items() if k not in ("reuse", "strategy", "active")}
 
 
 @dataclass

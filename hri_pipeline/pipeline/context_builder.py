@@ -7,10 +7,12 @@ from typing import Any
 from hydra.utils import get_class, instantiate
 from omegaconf import DictConfig, OmegaConf
 
+from hri_pipeline.pipeline.active_collection import ActiveSettings
 from hri_pipeline.pipeline.collection import CollectionSpec
 from hri_pipeline.pipeline.context import ActionSpec, CollectionSettings, RunContext
 from hri_pipeline.pipeline.errors import ConfigError
 from hri_pipeline.pipeline.sampling import parse_sampler
+from hri_pipeline.pipeline.settings import load
 from hri_pipeline.tracking import Tracker
 
 
@@ -75,6 +77,8 @@ def build_context(cfg: DictConfig, scenario: Any) -> RunContext:
             tolerance=float(cfg.collection.tolerance),
             patience=int(cfg.collection.patience),
             reuse=str(cfg.collection.reuse),
+            strategy=str(cfg.collection.get("strategy", "random")),
+            active=load(ActiveSettings, _plain(cfg.collection.get("active")) or {}, "collection.active"),
         ),
         tracker=Tracker(str(tracking.tracking_uri), str(tracking.experiment), str(tracking.artifact_root)),
         robot_label=str(cfg.robot.get("label", "simulated")),

@@ -6,7 +6,7 @@ from typing import Sequence
 
 import pandas as pd
 
-from hri_pipeline.pipeline.action_models import TrainedModel, ensure_duration_model, obtain_dataset
+from hri_pipeline.pipeline.action_models import TrainedModel, ensure_duration_model, is_active, obtain_dataset
 from hri_pipeline.pipeline.context import RunContext
 from hri_pipeline.pipeline.failure_models import ensure_failure_model
 
@@ -54,7 +54,7 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
     if "collect" in stages and "train" not in stages:
         for name in actions:
             spec = ctx.action(name)
-            obtain_dataset(ctx, spec, "train", spec.n_train)
+            obtain_dataset(ctx, spec, "train", spec.n_train, active=is_active(ctx))
             obtain_dataset(ctx, spec, "test", spec.n_test)
     if "train" in stages or "report" in stages:
         models = [ensure_duration_model(ctx, ctx.action(name)) for name in actions]
