@@ -165,3 +165,43 @@ def test_soccer_refinement_runs_end_to_end(tmp_path, tracking_overrides, capsys)
     assert episode["success"].all()
     assert ((episode["predicted_s"] - episode["duration_s"]).abs() < 0.05 * episode["duration_s"]).all()
     assert episode.loc["refined", "duration_s"] < 0.9 * episode.loc["greedy", "duration_s"]
+
+
+def small_active_learning(robot: str = "powercube", action: str = "reach") -> list[str]:
+    """Overrides of a small active_learning run: 20 episodes per strategy, rounds of 5."""
+    return [f"robot={robot}", "scenario=active_learning", "scenario.episodes=20", "scenario.curve_step=5",
+            f"robot.actions.{action}.n_train=30", "collection.chunk_size=5", "collection.active.initial_episodes=10",
+            "collection.active.batch_episodes=5", "collection.active.pool_size=20", "collection.active.committee_size=3",
+            "workers=1"]
+
+
+def test_active_learning_compares_strategies_on_one_test_set_and_reuses_them(tmp_path, tracking_overrides, capsys):
+    overrides = tracking_overrides + small_active_learning()
+    assert main(compose_config(overrides)) == 0
+    out = capsys.readouterr().out
+    assert "Active vs random collection (powercube" in out and "n_random" in out
+    run, curves = scenario_table(tmp_path, "active_learning", "tables/reach_learning_curves.csv")
+    assert curves["n"].tolist() == [5, 10, 15, 20] * 2 and curves["strategy"].unique().tolist() == ["random", "active"]
+    assert curves["mean_duration_s"].nunique() == 1  # both scored on the same (random) test set
+    first, second = curves[curves["n"] <= 10].groupby("strategy")["mae_s"].apply(list).values
+    assert first == second  # the first 10 (round 0) are the same random episodes
+    client = mlflow.MlflowClient(f"sqlite:///{tmp_path / 'mlflow.db'}")
+    assert "figures/reach_learning_curves.png" in [a.path for a in client.list_artifacts(run.info.run_id, "figures")]
+    summary = pd.read_csv(client.download_artifacts(run.info.run_id, "tables/active_learning.csv", str(tmp_path / "s")))
+    assert summary[["action", "target_pct"]].values.tolist() == [["reach", 7.2]]  # the paper's PowerCube row
+
+    assert main(compose_config(overrides)) == 0  # a second run reuses the tracked datasets: same curves
+    again = [r for r in client.search_runs([run.info.experiment_id], filter_string="tags.scenario = 'active_learning'")
+             if r.info.run_id != run.info.run_id][0]
+    pd.testing.assert_frame_equal(curves, pd.read_csv(client.download_artifacts(again.info.run_id, "tables/reach_learning_curves.csv", str(tmp_path / "a"))))
+
+
+def test_action_models_trains_on_actively_collected_episodes(tmp_path, tracking_overrides, capsys):
+    overrides = tracking_overrides + goto_pose_table_one("pioneer", workers=1) + [
+        "collection.strategy=active", "collection.active.initial_episodes=8", "collection.active.batch_episodes=4",
+        "collection.active.pool_size=12", "collection.active.committee_size=2"]
+    assert main(compose_config(overrides)) == 0
+    client = mlflow.MlflowClient(f"sqlite:///{tmp_path / 'mlflow.db'}")
+    names = {d.dataset.name for r in client.search_runs([client.get_experiment_by_name("hri_pipeline").experiment_id])
+             for d in r.inputs.dataset_inputs}
+    assert "goto_pose_train_active" in names and "goto_pose_test" in names and "goto_pose_train" not in names

@@ -76,7 +76,7 @@ class RunContext:
     planner: str
     world: Mapping[str, Any]
     scenario_settings: Any
-    """The typed scenario (``scenario_settings.ActionModelsScenario`` or ``ExecutionScenario``)."""
+    """The typed scenario (``scenario_settings.ActionModelsScenario``, ``ActiveLearningScenario`` or ``ExecutionScenario``)."""
     collection: CollectionSettings
     tracker: Tracker
     allow_training: bool = True

@@ -40,9 +40,27 @@ def prediction_over_parameter(
 
 def learning_curve_plot(sizes: Sequence[int], maes: Sequence[float], mean_duration_s: float, title: str) -> Figure:
     """MAE on the held-out set against the number of training episodes."""
+    return learning_curves_plot({"": (sizes, maes)}, mean_duration_s, title)
+
+
+def learning_curves_plot(
+    curves: Mapping[str, tuple[Sequence[int], Sequence[float]]],
+    mean_duration_s: float,
+    title: str,
+    target_mae_s: float | None = None,
+    log_x: bool = True,
+) -> Figure:
+    """MAE on one held-out set against the number of training episodes, one line per named
+    curve (e.g. per collection strategy), with an optional target MAE as a dashed line."""
     figure, axis = plt.subplots(figsize=(6, 4))
-    axis.plot(sizes, maes, marker="o")
-    axis.set_xscale("log")
+    for label, (sizes, maes) in curves.items():
+        axis.plot(sizes, maes, marker="o", markersize=3 if len(curves) > 1 else 6, label=label or None)
+    if target_mae_s is not None:
+        axis.axhline(target_mae_s, color="grey", ls="--", lw=1, label=f"target {100 * target_mae_s / mean_duration_s:.1f} %")
+    if len(curves) > 1 or target_mae_s is not None:
+        axis.legend(fontsize=8)
+    if log_x:
+        axis.set_xscale("log")
     axis.set_xlabel("training episodes n")
     axis.set_ylabel("test MAE (s)")
     right = axis.secondary_yaxis("right", functions=(lambda m: 100 * m / mean_duration_s, lambda p: p * mean_duration_s / 100))

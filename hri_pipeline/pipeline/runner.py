@@ -20,6 +20,7 @@ from hri_pipeline.tracking import TrackingConfigError, TrackingUnavailableError
 
 SCENARIO_HANDLERS = {
     "action_models": "hri_pipeline.pipeline.scenarios.action_models",
+    "active_learning": "hri_pipeline.pipeline.scenarios.active_learning",
     "execution": "hri_pipeline.pipeline.scenarios.execution",
 }
 

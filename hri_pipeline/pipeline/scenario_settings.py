@@ -1,8 +1,9 @@
 """The scenario file as one typed structure: what a scenario may say, checked before any work.
 
-Two kinds of scenario exist:
+Three kinds of scenario exist:
 
 - ``action_models``: learn the robot's action models and report the paper's Table I;
+- ``active_learning``: learning curves of random and active experience collection;
 - ``execution``: execute a task (a PDDL problem, one action's random episodes, or letters) in
   two or more named *execution modes* on the same episodes and compare them (Table III,
   Sec. V). A mode says how free parameters are chosen, whether subgoal assertion is on (and
@@ -48,6 +49,25 @@ class ActionModelsScenario:
     failure_models: bool = True
     paper: Mapping[str, Mapping[str, PaperRow]] = field(default_factory=dict)
     """robot -> action -> the paper's Table I row."""
+
+
+@dataclass(frozen=True)
+class ActiveLearningScenario:
+    """Learning curves of random and active collection of the same actions, each on the
+    action's random test split; the n at which each reaches the paper's relative MAE."""
+
+    name: str
+    kind: Literal["active_learning"]
+    stages: tuple[str, ...]
+    robots: tuple[str, ...] | None = None
+    actions: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
+    """robot -> the actions to compare (a robot not named here: its actions with a ``paper`` row)."""
+    episodes: int | None = bounded(Interval(1), None)
+    """Training episodes collected per strategy (None: the action's ``n_train``)."""
+    curve_step: int = bounded(Interval(1), 25)
+    """The learning curves are scored at n = curve_step, 2 curve_step, ..."""
+    paper: Mapping[str, Mapping[str, PaperRow]] = field(default_factory=dict)
+    """robot -> action -> the paper's Table I row, whose relative MAE is the target."""
 
 
 @dataclass(frozen=True)
@@ -227,9 +247,13 @@ class ExecutionScenario:
         return self.episodes if self.episodes is not None else DEFAULT_EPISODES
 
 
-SCENARIO_KINDS: dict[str, type] = {"action_models": ActionModelsScenario, "execution": ExecutionScenario}
+SCENARIO_KINDS: dict[str, type] = {
+    "action_models": ActionModelsScenario,
+    "active_learning": ActiveLearningScenario,
+    "execution": ExecutionScenario,
+}
 
-Scenario = ActionModelsScenario | ExecutionScenario
+Scenario = ActionModelsScenario | ActiveLearningScenario | ExecutionScenario
 
 
 def load_scenario(data: Mapping[str, Any]) -> Scenario:
