@@ -32,6 +32,10 @@ HEADLINE_METRICS: tuple[str, ...] = (
     "oracle/share_high",
     # Table II: the failure models' held-out accuracy
     "failure/*.accuracy",
+    # active_learning: the n at which random and active collection reach Table I's relative MAE
+    "active/*.n_random",
+    "active/*.n_active",
+    "active/*.ratio",
 )
 """Metric names (``fnmatch`` patterns: ``*`` stands for an action or mode name)."""
 
