@@ -31,7 +31,7 @@ from hri_pipeline.pipeline.sampling import SPLITS, Distribution, parse_sampler, 
 
 MAX_DRAWS = 1000
 
-OUTCOME_COLUMNS = ("duration_s", "success", "failure")
+OUTCOME_COLUMNS = ("duration_s", "success", "failure", "energy_j")
 
 MISSING = "missing"
 PARTIAL = "partial: the last chunk of a smaller dataset"
@@ -117,6 +117,7 @@ def run_episodes(spec: CollectionSpec, episodes: Sequence[tuple[int, Sequence[in
                     "duration_s": outcome.duration_s,
                     "success": bool(outcome.success),
                     "failure": outcome.failure or "",
+                    "energy_j": outcome.energy_j,
                 }
             )
     return pd.DataFrame(rows)
