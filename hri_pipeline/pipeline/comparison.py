@@ -7,7 +7,9 @@ A mode is compared with the scenario's baseline mode three ways:
 - **paired** (the paper's Table III figure): over the ``n_paired`` episodes where both
   succeeded, the mean times, the improvement 1 - mean(t_m / t_b) and a paired t-test;
 - **all episodes**: a failed episode costs its time until failure plus ``retry_penalty_s``,
-  so a mode cannot look faster by failing; the same improvement and t-test over every episode.
+  so a mode cannot look faster by failing; the same improvement and t-test over every episode;
+- **energy** (where the table has ``energy_j``): over the same paired episodes, the mean
+  energies, the saving 1 - mean(e_m / e_b) and its paired t-test.
 
 The oracle's share of the gain (``oracle_share``) is bootstrapped over episodes.
 """
@@ -61,6 +63,10 @@ class ModeComparison:
     all_t_mode_s: float
     all_improvement: float
     all_p_value: float
+    e_baseline_j: float = float("nan")
+    e_mode_j: float = float("nan")
+    energy_saving: float = float("nan")
+    energy_p_value: float = float("nan")
 
     def as_metrics(self) -> dict[str, float]:
         """``compare/<mode>.<figure>`` metrics."""
@@ -76,7 +82,8 @@ def compare_modes(table: pd.DataFrame, baseline: str, mode: str, retry_penalty_s
     if retry_penalty_s <= 0:
         raise ValueError(f"retry_penalty_s must be > 0, got {retry_penalty_s}")
     rows = table[table["mode"].isin([baseline, mode])]
-    wide = rows.pivot(index="episode", columns="mode", values=["duration_s", "success"]).dropna()
+    values = ["duration_s", "success"] + (["energy_j"] if "energy_j" in table else [])
+    wide = rows.pivot(index="episode", columns="mode", values=values).dropna()
     ok_b = wide["success"][baseline].astype(bool).to_numpy()
     ok_m = wide["success"][mode].astype(bool).to_numpy()
     t_b = wide["duration_s"][baseline].to_numpy(float)
@@ -86,6 +93,12 @@ def compare_modes(table: pd.DataFrame, baseline: str, mode: str, retry_penalty_s
     all_b = t_b + retry_penalty_s * ~ok_b
     all_m = t_m + retry_penalty_s * ~ok_m
     all_improvement, all_p = paired_improvement(all_b, all_m)
+    energy = {}
+    if "energy_j" in table and both.any():
+        e_b, e_m = (wide["energy_j"][m].to_numpy(float)[both] for m in (baseline, mode))
+        saving, energy_p = paired_improvement(e_b, e_m) if np.all(e_b > 0) else (float("nan"), float("nan"))
+        energy = {"e_baseline_j": float(e_b.mean()), "e_mode_j": float(e_m.mean()), "energy_saving": saving,
+                  "energy_p_value": energy_p}
     return ModeComparison(
         mode=mode,
         baseline=baseline,
@@ -105,6 +118,7 @@ def compare_modes(table: pd.DataFrame, baseline: str, mode: str, retry_penalty_s
         all_t_mode_s=float(all_m.mean()) if len(wide) else float("nan"),
         all_improvement=all_improvement,
         all_p_value=all_p,
+        **energy,
     )
 
 

@@ -9,7 +9,7 @@ another, independent stream of its episode (the oracle selects its grid point on
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, Mapping, Sequence
 
 import numpy as np
@@ -34,6 +34,11 @@ class ExecutionSetup:
     predictors: Mapping[str, Predictor]
     modes: Mapping[str, Mode]
     seed: int
+    mode_predictors: Mapping[str, Mapping[str, Predictor]] = field(default_factory=dict)
+    """A mode's own predictors (an objective with other criteria than the duration)."""
+
+    def predictors_of(self, mode: str) -> Mapping[str, Predictor]:
+        return self.mode_predictors.get(mode, self.predictors)
 
 
 @dataclass(frozen=True)
@@ -71,7 +76,7 @@ def run_episodes(
         for job in jobs:
             noise_rng, optimizer_rng = _rngs(setup.seed, job.episode, job.stream)
             outcome = execute_plan(
-                world, skills, job.plan, setup.modes[job.mode], setup.predictors, optimizer, noise_rng, optimizer_rng,
+                world, skills, job.plan, setup.modes[job.mode], setup.predictors_of(job.mode), optimizer, noise_rng, optimizer_rng,
                 pinned=job.pinned, record_trajectory=record_trajectory, setup=job.setup, belief=job.belief,
             )
             out.append((job.episode, job.mode, outcome))

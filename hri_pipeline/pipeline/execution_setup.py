@@ -8,7 +8,9 @@ from typing import Any, Callable, Mapping, Sequence
 from hydra.utils import get_class, instantiate
 
 from hri_pipeline.optimization import OPTIMIZERS
-from hri_pipeline.pipeline.action_models import ensure_duration_model
+from hri_pipeline.pipeline.action_models import TrainedModel, ensure_duration_model
+from hri_pipeline.pipeline.energy_models import ensure_energy_model
+from hri_pipeline.pipeline.objective import weighted_predictors
 from hri_pipeline.pipeline.collection import draw_episodes
 from hri_pipeline.pipeline.context import RunContext
 from hri_pipeline.pipeline.errors import ConfigError
@@ -81,18 +83,36 @@ class PhysicalStarts:
             self.world.close()
 
 
-def predictors_for(ctx: RunContext, s: ExecutionScenario, skills: Sequence[str]) -> dict[str, Predictor]:
-    """Duration predictor per skill; ``models`` may let one action's model predict another
-    skill (approach_ball is goto_pose towards the ball) with feature overrides."""
+def predictors_for(ctx: RunContext, s: ExecutionScenario, skills: Sequence[str],
+                   ensure: Callable[[RunContext, Any], TrainedModel] = ensure_duration_model) -> dict[str, Predictor]:
+    """Duration predictor per skill (``ensure``: another criterion's models); ``models`` may let
+    one action's model predict another skill (approach_ball is goto_pose towards the ball) with
+    feature overrides."""
     out = {}
     for skill in skills:
         entry = s.models.get(skill)
-        trained = ensure_duration_model(ctx, ctx.action(entry.action if entry else skill))
+        trained = ensure(ctx, ctx.action(entry.action if entry else skill))
         features = None
         if entry is not None and entry.features:
             features = instantiate({**dict(ctx.action(trained.action).features), **dict(entry.features)}, _convert_="all")
         out[skill] = trained.predictor(features)
     return out
+
+
+CRITERION_MODELS: dict[str, Callable[[RunContext, Any], TrainedModel]] = {
+    "duration_s": ensure_duration_model, "energy_j": ensure_energy_model,
+}
+
+
+def mode_predictors(ctx: RunContext, s: ExecutionScenario, skills: Sequence[str],
+                    durations: Mapping[str, Predictor]) -> dict[str, dict[str, Predictor]]:
+    """The predictors of every mode whose objective is not the duration alone (criterion
+    models trained or reused as needed)."""
+    objectives = {mode: s.mode_objective(mode) for mode in s.modes}
+    wanted = {c for weights in objectives.values() for c in weights} - {"duration_s"}
+    by_criterion = {"duration_s": dict(durations), **{c: predictors_for(ctx, s, skills, CRITERION_MODELS[c]) for c in sorted(wanted)}}
+    return {mode: weighted_predictors(by_criterion, weights) for mode, weights in objectives.items()
+            if weights != {"duration_s": 1.0}}
 
 
 def scenario_skills(tasks: Sequence[EpisodeTask], s: ExecutionScenario) -> list[str]:

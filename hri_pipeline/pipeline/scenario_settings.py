@@ -25,6 +25,17 @@ from hri_pipeline.pipeline.errors import ConfigError
 from hri_pipeline.pipeline.settings import NON_NEGATIVE, POSITIVE, PROBABILITY, Interval, bounded, load
 
 DEFAULT_EPISODES = 100
+OBJECTIVE_CRITERIA = ("duration_s", "energy_j")
+"""What refinement can minimise: the predicted duration and the predicted energy of the drives."""
+DURATION_ONLY = {"duration_s": 1.0}
+
+
+def check_objective(where: str, weights: Mapping[str, float]) -> None:
+    unknown = sorted(set(weights) - set(OBJECTIVE_CRITERIA))
+    if unknown:
+        raise ValueError(f"{where} names unknown criteria {unknown}; known: {list(OBJECTIVE_CRITERIA)}")
+    if not any(w > 0 for w in weights.values()):
+        raise ValueError(f"{where} needs a positive weight, got {dict(weights)}")
 
 
 @dataclass(frozen=True)
@@ -177,6 +188,8 @@ class ModeSettings:
     assertion: str | None = None
     failures: Literal["hard", "priced"] = "priced"
     value: float = 0.0
+    objective: Mapping[str, float] | None = bounded(NON_NEGATIVE, None)
+    """Weights of the criteria refinement minimises (None: the scenario's ``objective``)."""
 
 
 @dataclass(frozen=True)
@@ -230,8 +243,15 @@ class ExecutionScenario:
     figures: FigureSettings = field(default_factory=FigureSettings)
     paper: Mapping[str, Any] = field(default_factory=dict)
     """The paper's figures for this evaluation, printed beside ours."""
+    objective: Mapping[str, float] = bounded(NON_NEGATIVE, default_factory=lambda: dict(DURATION_ONLY))
+    """Weights of the criteria refinement minimises, e.g. ``{duration_s: 1.0, energy_j: 0.05}``
+    (seconds plus 0.05 s per joule), for every mode without an objective of its own."""
 
     def __post_init__(self) -> None:
+        check_objective("objective", self.objective)
+        for name, mode in self.modes.items():
+            if mode.objective is not None:
+                check_objective(f"modes.{name}.objective", mode.objective)
         if len(self.modes) < 2:
             raise ValueError(f"modes: at least two execution modes are compared, got {list(self.modes)}")
         if self.baseline not in self.modes:
@@ -247,6 +267,11 @@ class ExecutionScenario:
     @property
     def n_episodes(self) -> int:
         return self.episodes if self.episodes is not None else DEFAULT_EPISODES
+
+    def mode_objective(self, mode: str) -> dict[str, float]:
+        """The criteria weights of ``mode`` (its own, else the scenario's), zero weights dropped."""
+        weights = self.modes[mode].objective
+        return {k: float(w) for k, w in (self.objective if weights is None else weights).items() if w > 0}
 
 
 @dataclass(frozen=True)

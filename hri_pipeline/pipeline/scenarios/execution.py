@@ -23,6 +23,7 @@ from hri_pipeline.pipeline.execution_setup import (
     build_modes,
     build_tasks,
     failure_checks,
+    mode_predictors,
     predictors_for,
     scenario_optimizer,
     scenario_skills,
@@ -49,6 +50,9 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
     modes = build_modes(ctx, s, models)
     if s.oracle.episodes:
         modes[ORACLE_MODE] = oracle_mode(modes[s.oracle.like])
+    own_predictors = mode_predictors(ctx, s, skills, predictors)
+    if s.oracle.episodes and s.oracle.like in own_predictors:  # the oracle refines subgoals as its mode does
+        own_predictors[ORACLE_MODE] = own_predictors[s.oracle.like]
     setup = ExecutionSetup(
         world=ctx.world,
         skills={name: ctx.action(name).collection.skill for name in skills},
@@ -56,6 +60,7 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
         predictors=predictors,
         modes=modes,
         seed=ctx.seed,
+        mode_predictors=own_predictors,
     )
     jobs = [EpisodeJob(t.episode, t.plan, mode, setup=t.setup, belief=t.belief) for t in tasks for mode in s.modes]
     results = run_parallel(setup, jobs, ctx.executor, f"evaluate {ctx.scenario}", ctx.show_progress)
@@ -139,6 +144,10 @@ def _table_iii_row(scenario: str, c: ModeComparison, paper: dict) -> dict[str, o
         "all_t_m_s": round(c.all_t_mode_s, 2),
         "all_improvement_pct": round(100 * c.all_improvement, 2),
         "all_p": float(f"{c.all_p_value:.3g}"),
+        "e_b_j": round(c.e_baseline_j, 1),
+        "e_m_j": round(c.e_mode_j, 1),
+        "energy_saving_pct": round(100 * c.energy_saving, 2),
+        "energy_p": float(f"{c.energy_p_value:.3g}"),
         "paper": ", ".join(f"{k} {v}" for k, v in paper.items()),
     }
 

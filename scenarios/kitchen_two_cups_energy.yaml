@@ -1,0 +1,17 @@
+# kitchen_two_cups refined for time and energy (beyond the paper): the duration-only chain
+# refinement (refined, the baseline) against one that minimises the predicted duration plus
+# objective.energy_j seconds per joule the drives spend (refined_energy; energy models learned
+# like the duration models, pipeline/energy_models.py). Both on the same episodes; the
+# comparison reports the time change and the energy saving, paired.
+# Trade-off: python -m hri_pipeline --multirun robot=b21 scenario=kitchen_two_cups_energy 'scenario.objective.energy_j=0,0.02,0.05,0.1,0.2'
+defaults:
+  - kitchen_two_cups
+  - _self_
+
+name: kitchen_two_cups_energy
+modes:
+  greedy: {objective: {duration_s: 1.0}}
+  refined: {objective: {duration_s: 1.0}}
+  refined_energy: {parameters: chain, failures: priced}   # the scenario's objective
+baseline: refined
+objective: {duration_s: 1.0, energy_j: 0.05}
