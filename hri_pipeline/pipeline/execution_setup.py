@@ -18,7 +18,7 @@ from hri_pipeline.pipeline.failure_models import TrainedClassifier, ensure_failu
 from hri_pipeline.pipeline.modes import Assertion, Mode
 from hri_pipeline.pipeline.planning_stage import plan_task
 from hri_pipeline.pipeline.refinement import Predictor, Validity
-from hri_pipeline.pipeline.scenario_settings import AssertionSettings, CheckSettings, ExecutionScenario
+from hri_pipeline.pipeline.scenario_settings import DURATION_ONLY, AssertionSettings, CheckSettings, ExecutionScenario
 from hri_pipeline.pipeline.tasks import EpisodeTask, bound_plan, flatten_belief, letter_plan, letter_waypoints, sample_beliefs
 
 
@@ -112,7 +112,7 @@ def mode_predictors(ctx: RunContext, s: ExecutionScenario, skills: Sequence[str]
     wanted = {c for weights in objectives.values() for c in weights} - {"duration_s"}
     by_criterion = {"duration_s": dict(durations), **{c: predictors_for(ctx, s, skills, CRITERION_MODELS[c]) for c in sorted(wanted)}}
     return {mode: weighted_predictors(by_criterion, weights) for mode, weights in objectives.items()
-            if weights != {"duration_s": 1.0}}
+            if weights != DURATION_ONLY}
 
 
 def scenario_skills(tasks: Sequence[EpisodeTask], s: ExecutionScenario) -> list[str]:

@@ -16,7 +16,7 @@ and a skill reports the difference over its episode, as it reports its duration.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Sequence
 
 GRAVITY_MPS2 = 9.81
@@ -30,18 +30,22 @@ class WheelDrive:
     track_m: float
     radius_m: float
     rolling_resistance: float = 0.02
+    _per_wheel: tuple[float, float, float, float] = field(init=False, repr=False, compare=False)
+    """Half track, half mass, yaw inertia over the track, rolling force: constant per drive,
+    computed once (``power_w`` runs at every physics substep)."""
 
     def __post_init__(self) -> None:
         if min(self.mass_kg, self.track_m, self.radius_m) <= 0 or self.rolling_resistance < 0:
             raise ValueError(f"wheel drive needs positive mass, track and radius and rolling_resistance >= 0, got {self}")
+        half_mass = 0.5 * self.mass_kg
+        yaw_inertia = 0.5 * self.mass_kg * self.radius_m**2
+        object.__setattr__(self, "_per_wheel", (0.5 * self.track_m, half_mass, yaw_inertia / self.track_m,
+                                                self.rolling_resistance * half_mass * GRAVITY_MPS2))
 
     def power_w(self, v_mps: float, omega_radps: float, a_mps2: float, alpha_radps2: float) -> float:
         """Summed |force x speed| of both wheel drives."""
-        half_track = 0.5 * self.track_m
-        half_mass = 0.5 * self.mass_kg
-        yaw_inertia = 0.5 * self.mass_kg * self.radius_m**2
-        turning_n = yaw_inertia * alpha_radps2 / (2.0 * half_track)  # each wheel's share of the yaw torque
-        rolling_n = self.rolling_resistance * half_mass * GRAVITY_MPS2
+        half_track, half_mass, inertia_per_track, rolling_n = self._per_wheel
+        turning_n = inertia_per_track * alpha_radps2  # each wheel's share of the yaw torque
         total = 0.0
         for side in (-1.0, 1.0):
             speed = v_mps + side * omega_radps * half_track
