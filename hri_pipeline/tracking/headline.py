@@ -26,6 +26,9 @@ HEADLINE_METRICS: tuple[str, ...] = (
     "compare/*.p_value",
     "compare/*.all_improvement",
     "compare/*.all_p_value",
+    # beyond the paper: the energy each mode saves against the baseline, paired, and its p
+    "compare/*.energy_saving",
+    "compare/*.energy_p_value",
     "eval/refine_wall_median_s",
     "oracle/share_of_gain",
     "oracle/share_low",

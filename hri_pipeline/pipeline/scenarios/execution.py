@@ -84,8 +84,9 @@ def _report_failure_model(ctx: RunContext, trained: TrainedClassifier) -> None:
 
 
 def _mode_summary(table: pd.DataFrame, modes: Sequence[str]) -> pd.DataFrame:
-    """Per mode: episodes, success rate, mean energy spent, how often subgoals were asserted
-    and checks relaxed, and the causes of its failures."""
+    """Per mode: episodes, success rate, mean executed duration and energy (over all its
+    episodes), how often subgoals were asserted and checks relaxed, and the causes of its
+    failures."""
     rows = []
     for mode in modes:
         mine = table[table["mode"] == mode]
@@ -94,6 +95,7 @@ def _mode_summary(table: pd.DataFrame, modes: Sequence[str]) -> pd.DataFrame:
             "mode": mode,
             "n": len(mine),
             "success_rate": float(mine["success"].mean()),
+            "mean_duration_s": float(mine["duration_s"].mean()),
             "mean_energy_j": float(mine["energy_j"].mean()),
             "asserted_rate": float((mine["subgoals"] > 0).mean()),
             "two_subgoals_rate": float((mine["subgoals"] >= 2).mean()),
@@ -106,7 +108,7 @@ def _mode_summary(table: pd.DataFrame, modes: Sequence[str]) -> pd.DataFrame:
 def _report(ctx: RunContext, s: ExecutionScenario, per_mode: pd.DataFrame, comparisons: list[ModeComparison], results) -> None:
     metrics: dict[str, float] = {"eval/n_episodes": float(per_mode["n"].max())}
     for row in per_mode.itertuples():
-        for figure in ("success_rate", "mean_energy_j", "asserted_rate", "two_subgoals_rate", "relaxed_rate"):
+        for figure in ("success_rate", "mean_duration_s", "mean_energy_j", "asserted_rate", "two_subgoals_rate", "relaxed_rate"):
             metrics[f"eval/{row.mode}.{figure}"] = getattr(row, figure)
     for comparison in comparisons:
         metrics.update(comparison.as_metrics())
