@@ -3,7 +3,7 @@
 # objective.energy_j seconds per joule the drives spend (refined_energy; energy models learned
 # like the duration models, pipeline/energy_models.py). Both on the same episodes; the
 # comparison reports the time change and the energy saving, paired.
-# Trade-off: python -m hri_pipeline --multirun robot=b21 scenario=kitchen_two_cups_energy 'scenario.objective.energy_j=0,0.02,0.05,0.1,0.2'
+# Trade-off: python -m hri_pipeline --multirun robot=b21 scenario=kitchen_two_cups_energy 'scenario.objective.energy_j=0,0.02,0.1,0.2,0.5'
 defaults:
   - kitchen_two_cups
   - _self_
@@ -14,4 +14,7 @@ modes:
   refined: {objective: {duration_s: 1.0}}
   refined_energy: {parameters: chain, failures: priced}   # the scenario's objective
 baseline: refined
-objective: {duration_s: 1.0, energy_j: 0.05}
+# A delivery costs about 60 s and 940 J. 0.5 s per joule was chosen on the development seed 100
+# (30 episodes, weights 0.02-0.5): the largest energy saving, 3.0 % for +0.4 % time, all episodes
+# delivered; 0.05 saved 2.2 % and missed one grasp. The saving levels off near 3 %.
+objective: {duration_s: 1.0, energy_j: 0.5}

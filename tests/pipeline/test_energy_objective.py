@@ -42,7 +42,7 @@ def scenario(**overrides):
 def test_modes_take_their_own_objective_or_the_scenarios():
     s = load_scenario(scenario())
     assert s.mode_objective("refined") == {"duration_s": 1.0}
-    assert s.mode_objective("refined_energy") == {"duration_s": 1.0, "energy_j": 0.05}
+    assert s.mode_objective("refined_energy") == {"duration_s": 1.0, "energy_j": 0.5}
     s = load_scenario(scenario(objective={"duration_s": 1.0, "energy_j": 0.0}))
     assert s.mode_objective("refined_energy") == {"duration_s": 1.0}  # a zero weight drops the criterion
 
