@@ -46,11 +46,23 @@ def _key(override: str) -> str:
     return override.lstrip("+~")
 
 
-def swept_weights(overrides: Sequence[Mapping[str, str]]) -> list[str]:
-    """The objective weights (config paths) whose overridden values differ between the runs."""
+def swept(overrides: Sequence[Mapping[str, str]]) -> tuple[list[str], list[str]]:
+    """The config paths whose overridden values differ between the runs: the objective weights,
+    and the others."""
     given = [{_key(k): v for k, v in o.items()} for o in overrides]
-    keys = sorted({k for o in given for k in o if WEIGHT_KEY.match(k)})
-    return [k for k in keys if len({o.get(k) for o in given}) > 1]
+    keys = sorted({k for o in given for k in o})
+    differing = [k for k in keys if len({o.get(k) for o in given}) > 1]
+    return [k for k in differing if WEIGHT_KEY.match(k)], [k for k in differing if not WEIGHT_KEY.match(k)]
+
+
+def why_no_front(runs: Sequence[Any]) -> str:
+    """Why a sweep that varies a weight has no front: it varies something else too (a seed, an
+    optimizer), and one front holds one configuration's weights; empty otherwise."""
+    weights, others = swept([overrides_of(r.data.tags) for r in runs if r.info.status == "FINISHED"])
+    if weights and others:
+        return (f"no Pareto front: the sweep varies {', '.join(others)} besides the weights {', '.join(weights)} "
+                f"(sweep the weights alone, once per {others[0]})")
+    return ""
 
 
 def swept_modes(params: Mapping[str, str], weights: Sequence[str]) -> list[str]:
@@ -85,10 +97,11 @@ def front_table(runs: Sequence[Any]) -> pd.DataFrame | None:
     """One row per weight and swept mode of the sweep's finished ``runs`` (MLflow runs: tags,
     params, metrics), and one for the baseline mode (its means over the runs, which execute the
     same episodes with the same duration-only objective) first, then by weight;
-    ``non_dominated`` marks the front. ``None`` when the sweep varies no objective weight."""
+    ``non_dominated`` marks the front. ``None`` when the sweep varies no objective weight, or
+    something besides the weights (``why_no_front``)."""
     done = [r for r in runs if r.info.status == "FINISHED"]
-    weights = swept_weights([overrides_of(r.data.tags) for r in done])
-    if not weights:
+    weights, others = swept([overrides_of(r.data.tags) for r in done])
+    if not weights or others:
         return None
     rows, baselines = [], []
     for run in done:

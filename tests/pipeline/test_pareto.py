@@ -57,13 +57,13 @@ def test_non_dominated_points_of_a_hand_made_table():
     assert pareto.non_dominated(duration, energy).tolist() == [True, True, False, True, False, True, False]
 
 
-def test_only_objective_weights_that_differ_are_swept():
+def test_the_weights_and_other_overrides_that_differ_are_swept():
     overrides = [{"seed": "0", "scenario.objective.energy_j": "0", "scenario.objective.duration_s": "1"},
                  {"seed": "1", "scenario.objective.energy_j": "2", "scenario.objective.duration_s": "1"}]
-    assert pareto.swept_weights(overrides) == ["scenario.objective.energy_j"]
-    assert pareto.swept_weights([{"seed": "0"}, {"seed": "1"}]) == []
-    assert pareto.swept_weights([{"+scenario.modes.e.objective.energy_j": "1"},
-                                 {"+scenario.modes.e.objective.energy_j": "2"}]) == ["scenario.modes.e.objective.energy_j"]
+    assert pareto.swept(overrides) == (["scenario.objective.energy_j"], ["seed"])
+    assert pareto.swept([{"seed": "0"}, {"seed": "1"}]) == ([], ["seed"])
+    assert pareto.swept([{"+scenario.modes.e.objective.energy_j": "1"},
+                         {"+scenario.modes.e.objective.energy_j": "2"}]) == (["scenario.modes.e.objective.energy_j"], [])
 
 
 def test_a_scenario_weight_sweeps_the_modes_without_an_objective_of_their_own():
@@ -170,3 +170,11 @@ def test_each_mode_logs_its_executed_mean_duration_and_energy_over_all_its_episo
     assert summary["mean_duration_s"].tolist() == [5.0, 3.5]
     assert summary["mean_energy_j"].tolist() == pytest.approx([2.0, 0.6])
     assert summary["success_rate"].tolist() == [1.0, 0.5]
+
+
+def test_no_front_when_the_sweep_varies_more_than_the_weights():
+    runs = [make_run(j, [f"seed={j}", f"scenario.objective.energy_j={w}"], {**SCENARIO_PARAMS, "scenario.objective.energy_j": w},
+                     {}) for j, w in enumerate(["0", "1"])]
+    assert pareto.front_table(runs) is None
+    assert "varies seed besides the weights scenario.objective.energy_j" in pareto.why_no_front(runs)
+    assert pareto.why_no_front(sweep_runs()) == ""
