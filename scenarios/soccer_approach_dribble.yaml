@@ -66,7 +66,8 @@ assertions:
       ranges: {x: [-4.5, 4.5], y: [-2.5, 2.5], v: [0.0, 0.05]}
       near: {x: [x_g, 2.0], y: [y_g, 2.0]}
     checks_from_subgoal:
-      approach_ball: {model: approach_ball_from_subgoal, min_success_probability: 0.9, laplace: true, failure_cost_s: 30.0}
+      approach_ball: {model: approach_ball_from_subgoal, min_success_probability: 0.9, laplace: true, failure_cost_s: 30.0,
+                      margins: {x: 0.1, y: 0.1, phi: 0.15}}   # from wherever the leg may end (goto_pose's tolerances)
     leg_subgoal:
       skill: goto_pose_near_ball
       goal_parameters: [x_g, y_g, phi_g, v_g]

@@ -51,6 +51,7 @@ assertions:
         model: approach_ball_from_subgoal
         min_success_probability: 0.9
         laplace: true
+        margins: {x: 0.1, y: 0.1, phi: 0.15}   # from wherever the leg may end: goto_pose's tolerances (m, rad)
         failure_cost_s: 30.0
     leg_subgoal:                   # no subgoal lets the leg pass (a start next to the ball: every leg towards a good
       skill: goto_pose_near_ball   # subgoal touches it): one more subgoal before the leg, which may face any way
