@@ -21,6 +21,7 @@ from hri_pipeline.pipeline.execution import ChainOutcome, execute_plan
 from hri_pipeline.pipeline.modes import Mode
 from hri_pipeline.pipeline.progress import Progress
 from hri_pipeline.pipeline.refinement import Predictor
+from hri_pipeline.pipeline.tasks import EpisodeTask
 from hri_pipeline.planning import InstantiatedPlan
 
 
@@ -55,6 +56,11 @@ class EpisodeJob:
     setup: tuple[str, Mapping[str, float]] | None = None
     belief: Mapping[str, float] | None = None
     stream: int = 0
+
+
+def episode_jobs(tasks: Sequence[EpisodeTask], modes: Sequence[str]) -> list[EpisodeJob]:
+    """Every task in every mode (a task's modes next to each other)."""
+    return [EpisodeJob(t.episode, t.plan, mode, setup=t.setup, belief=t.belief) for t in tasks for mode in modes]
 
 
 def _rngs(seed: int, episode: int, stream: int = 0) -> tuple[np.random.Generator, np.random.Generator]:
@@ -109,6 +115,29 @@ def run_parallel(
         progress.advance(len(part))
     progress.close()
     return [result for start in sorted(parts) for result in parts[start]]
+
+
+def run_with_setups(
+    setups: Mapping[int, ExecutionSetup],
+    jobs: Sequence[EpisodeJob],
+    executor: Executor,
+    label: str,
+    show_progress: bool,
+    record_trajectory: bool = False,
+) -> list[tuple[int, str, ChainOutcome]]:
+    """``run_parallel`` where each job runs with the setup of its episode (``setups``: episode
+    -> setup; online learning gives each block of episodes its own models); one result per
+    job, in the order of ``jobs``."""
+    groups: dict[int, list[int]] = {}
+    for i, job in enumerate(jobs):
+        groups.setdefault(id(setups[job.episode]), []).append(i)
+    out: list[Any] = [None] * len(jobs)
+    for indices in groups.values():
+        setup = setups[jobs[indices[0]].episode]
+        results = run_parallel(setup, [jobs[i] for i in indices], executor, label, show_progress, record_trajectory=record_trajectory)
+        for i, result in zip(indices, results, strict=True):
+            out[i] = result
+    return out
 
 
 def outcomes_table(results: Sequence[tuple[int, str, ChainOutcome]]) -> pd.DataFrame:

@@ -1,5 +1,6 @@
 """Figures of executed plans: the search space of refinement (paper Fig. 9), letters in joint
-space (Fig. 12) and top-down paths with asserted subgoals (Fig. 11) for mobile robots."""
+space (Fig. 12), top-down paths with asserted subgoals (Fig. 11) for mobile robots, and the
+prediction error and improvement over the blocks of an online evaluation."""
 
 from __future__ import annotations
 
@@ -121,6 +122,35 @@ def shown_asserted(table: Any, n: int) -> list[int]:
     if nested and n > 0 and not set(nested) & set(first):
         first = first[: n - 1] + nested[:1]
     return [int(e) for e in first]
+
+
+def online_error_figure(table: Any, baseline: str, title: str):
+    """Online learning: per skill, the duration models' MAE on each block's executed steps
+    (solid: the models the block ran with; dashed: the initial models on the same steps), and
+    each mode's improvement over ``baseline`` per block (``online_report.blocks_table``)."""
+    figure, (error, gain) = plt.subplots(1, 2, figsize=(11, 4))
+    blocks = table["block"].to_numpy()
+    skills = [c.split(".", 1)[1] for c in table.columns if c.startswith("mae_s.")]
+    for colour, skill in zip(COLOURS * 4, skills):
+        error.plot(blocks, table[f"mae_s.{skill}"], "o-", color=colour, label=skill)
+        error.plot(blocks, table[f"initial_mae_s.{skill}"], "x--", color=colour, alpha=0.6, label=f"{skill} (initial model)")
+    error.set_xlabel("block")
+    error.set_ylabel("MAE on the block's executed steps (s)")
+    error.legend(fontsize=7)
+    modes = [c.split(".", 1)[1] for c in table.columns if c.startswith("improvement.")]
+    for colour, mode in zip(COLOURS * 4, modes):
+        gain.plot(blocks, 100 * table[f"improvement.{mode}"], "o-", color=colour, label=f"{mode} vs {baseline} (paired)")
+        gain.plot(blocks, 100 * table[f"all_improvement.{mode}"], "x--", color=colour, alpha=0.6, label=f"{mode}, all episodes")
+    gain.axhline(0.0, color="grey", lw=0.8)
+    gain.set_xlabel("block")
+    gain.set_ylabel("improvement over the baseline (%)")
+    gain.legend(fontsize=7)
+    for axis in (error, gain):
+        axis.set_xticks(blocks)
+        axis.grid(alpha=0.3)
+    figure.suptitle(title, fontsize=10)
+    figure.tight_layout()
+    return figure
 
 
 def close(figure) -> None:

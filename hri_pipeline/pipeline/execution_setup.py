@@ -83,20 +83,27 @@ class PhysicalStarts:
             self.world.close()
 
 
-def predictors_for(ctx: RunContext, s: ExecutionScenario, skills: Sequence[str],
-                   ensure: Callable[[RunContext, Any], TrainedModel] = ensure_duration_model) -> dict[str, Predictor]:
-    """Duration predictor per skill (``ensure``: another criterion's models); ``models`` may let
-    one action's model predict another skill (approach_ball is goto_pose towards the ball) with
+def trained_for(ctx: RunContext, s: ExecutionScenario, skills: Sequence[str],
+                ensure: Callable[[RunContext, Any], TrainedModel] = ensure_duration_model) -> dict[str, tuple[TrainedModel, Any]]:
+    """Per skill, the trained model that predicts it (``ensure``: duration, or another
+    criterion's models) and the feature space it predicts with: ``models`` may let one
+    action's model predict another skill (approach_ball is goto_pose towards the ball) with
     feature overrides."""
     out = {}
     for skill in skills:
         entry = s.models.get(skill)
         trained = ensure(ctx, ctx.action(entry.action if entry else skill))
-        features = None
+        features = trained.features
         if entry is not None and entry.features:
             features = instantiate({**dict(ctx.action(trained.action).features), **dict(entry.features)}, _convert_="all")
-        out[skill] = trained.predictor(features)
+        out[skill] = (trained, features)
     return out
+
+
+def predictors_for(ctx: RunContext, s: ExecutionScenario, skills: Sequence[str],
+                   ensure: Callable[[RunContext, Any], TrainedModel] = ensure_duration_model) -> dict[str, Predictor]:
+    """Duration predictor per skill (``ensure``: another criterion's models), see ``trained_for``."""
+    return {skill: trained.predictor(features) for skill, (trained, features) in trained_for(ctx, s, skills, ensure).items()}
 
 
 CRITERION_MODELS: dict[str, Callable[[RunContext, Any], TrainedModel]] = {
@@ -104,13 +111,19 @@ CRITERION_MODELS: dict[str, Callable[[RunContext, Any], TrainedModel]] = {
 }
 
 
-def mode_predictors(ctx: RunContext, s: ExecutionScenario, skills: Sequence[str],
-                    durations: Mapping[str, Predictor]) -> dict[str, dict[str, Predictor]]:
-    """The predictors of every mode whose objective is not the duration alone (criterion
-    models trained or reused as needed)."""
+def criterion_predictors(ctx: RunContext, s: ExecutionScenario, skills: Sequence[str]) -> dict[str, dict[str, Predictor]]:
+    """Per criterion other than the duration that a mode's objective weighs, its predictor
+    per skill (criterion models trained or reused as needed)."""
+    wanted = {c for mode in s.modes for c in s.mode_objective(mode)} - {"duration_s"}
+    return {c: predictors_for(ctx, s, skills, CRITERION_MODELS[c]) for c in sorted(wanted)}
+
+
+def mode_predictors(s: ExecutionScenario, durations: Mapping[str, Predictor],
+                    others: Mapping[str, Mapping[str, Predictor]]) -> dict[str, dict[str, Predictor]]:
+    """The predictors of every mode whose objective is not the duration alone, from the
+    duration predictors and the other criteria's (``criterion_predictors``)."""
+    by_criterion = {"duration_s": dict(durations), **others}
     objectives = {mode: s.mode_objective(mode) for mode in s.modes}
-    wanted = {c for weights in objectives.values() for c in weights} - {"duration_s"}
-    by_criterion = {"duration_s": dict(durations), **{c: predictors_for(ctx, s, skills, CRITERION_MODELS[c]) for c in sorted(wanted)}}
     return {mode: weighted_predictors(by_criterion, weights) for mode, weights in objectives.items()
             if weights != DURATION_ONLY}
 

@@ -208,6 +208,19 @@ class OracleSettings:
 
 
 @dataclass(frozen=True)
+class OnlineSettings:
+    """The robot keeps learning during the evaluation: its episodes run in blocks of
+    ``block_episodes``; after each block the steps that ``modes`` executed (None: every
+    compared mode) are appended to the training data of the duration model that predicts
+    their skill, which is refitted (same learner and features), registered as a new version
+    and used by the next block. ``online: true`` is ``online: {enabled: true}``."""
+
+    enabled: bool = False
+    block_episodes: int = bounded(Interval(1), 20)
+    modes: tuple[str, ...] | None = None
+
+
+@dataclass(frozen=True)
 class FigureSettings:
     trajectories: int = bounded(NON_NEGATIVE, 3)
     """Episodes whose executions are drawn (top-down paths, letters in joint space, subgoals)."""
@@ -246,8 +259,16 @@ class ExecutionScenario:
     objective: Mapping[str, float] = bounded(NON_NEGATIVE, default_factory=lambda: dict(DURATION_ONLY))
     """Weights of the criteria refinement minimises, e.g. ``{duration_s: 1.0, energy_j: 0.05}``
     (seconds plus 0.05 s per joule), for every mode without an objective of its own."""
+    online: OnlineSettings | bool = field(default_factory=OnlineSettings)
+    """Refit the duration models after every block of episodes (``OnlineSettings``); a bool
+    is read as ``{enabled: <bool>}``, so ``+scenario.online=true`` switches it on."""
 
     def __post_init__(self) -> None:
+        if isinstance(self.online, bool):
+            object.__setattr__(self, "online", OnlineSettings(enabled=self.online))
+        unknown = sorted(set(self.online.modes or ()) - set(self.modes))
+        if unknown:
+            raise ValueError(f"online.modes names {unknown}, not modes of the scenario {list(self.modes)}")
         check_objective("objective", self.objective)
         for name, mode in self.modes.items():
             if mode.objective is not None:
@@ -267,6 +288,12 @@ class ExecutionScenario:
     @property
     def n_episodes(self) -> int:
         return self.episodes if self.episodes is not None else DEFAULT_EPISODES
+
+    @property
+    def online_settings(self) -> OnlineSettings:
+        """``online``, typed (``__post_init__`` has read a bool as ``{enabled: <bool>}``)."""
+        assert isinstance(self.online, OnlineSettings)
+        return self.online
 
     def mode_objective(self, mode: str) -> dict[str, float]:
         """The criteria weights of ``mode`` (its own, else the scenario's), zero weights dropped."""

@@ -234,9 +234,11 @@ class Tracker:
         metadata: Mapping[str, Any] | None = None,
         config_key: str | None = None,
         code: Mapping[str, str] | None = None,
+        tags: Mapping[str, str] | None = None,
     ) -> str:
         """Log and register a fitted scikit-learn-compatible model, tagged with ``key`` (and,
-        when given, its ``config_key`` and ``code`` fingerprints); returns the version."""
+        when given, its ``config_key``, ``code`` fingerprints and further version ``tags``);
+        returns the version."""
         import mlflow.sklearn  # imported lazily: it is slow to import
 
         info = mlflow.sklearn.log_model(
@@ -252,7 +254,7 @@ class Tracker:
         version = str(info.registered_model_version)
         self.client.set_model_version_tag(registered_name, version, MODEL_KEY_TAG, key)
         self.client.set_model_version_tag(registered_name, version, "feature_names", json.dumps(feature_names))
-        for tag, value in _identity_tags("model", config_key, code).items():
+        for tag, value in {**_identity_tags("model", config_key, code), **dict(tags or {})}.items():
             self.client.set_model_version_tag(registered_name, version, tag, value)
         mlflow.set_tag(MODEL_KEY_TAG, key)
         return version

@@ -5,6 +5,9 @@ Every mode runs every episode. Each non-baseline mode is compared with the basel
 episodes (success rates, McNemar), on the episodes where both succeeded (the paper's
 improvement and t-test) and on all episodes with a retry penalty per failure; see
 ``comparison``. An oracle (brute force in simulation) bounds what refinement could gain.
+With ``online`` on, the episodes run in blocks and the duration models are refitted on the
+executed steps after each (``online``); each episode is then re-run (figures, oracle) with
+the models of its block.
 """
 
 from __future__ import annotations
@@ -18,19 +21,25 @@ from hri_pipeline.pipeline import execution_plots
 from hri_pipeline.pipeline.comparison import ModeComparison, compare_modes, oracle_share
 from hri_pipeline.pipeline.context import RunContext
 from hri_pipeline.pipeline.errors import ConfigError
-from hri_pipeline.pipeline.evaluation import EpisodeJob, ExecutionSetup, outcomes_table, run_parallel
+from hri_pipeline.pipeline.evaluation import (
+    EpisodeJob, ExecutionSetup, episode_jobs, outcomes_table, run_parallel, run_with_setups,
+)
 from hri_pipeline.pipeline.execution_setup import (
     build_modes,
     build_tasks,
+    criterion_predictors,
     failure_checks,
     mode_predictors,
-    predictors_for,
     scenario_optimizer,
     scenario_skills,
+    trained_for,
 )
 from hri_pipeline.pipeline.failure_models import TrainedClassifier
+from hri_pipeline.pipeline.online import run_online
+from hri_pipeline.pipeline.online_report import report_online
 from hri_pipeline.pipeline.oracle import ORACLE_MODE, chosen_jobs, grid_jobs, oracle_mode
 from hri_pipeline.pipeline.planning_stage import run_plan_stage
+from hri_pipeline.pipeline.refinement import Predictor
 from hri_pipeline.pipeline.scenario_settings import ExecutionScenario
 from hri_pipeline.pipeline.tasks import EpisodeTask, flatten_belief
 
@@ -43,35 +52,41 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
         return
     tasks = build_tasks(ctx, s)
     skills = scenario_skills(tasks, s)
-    predictors = predictors_for(ctx, s, skills)
+    trained = trained_for(ctx, s, skills)
     models = failure_checks(ctx, s, lambda trained: _report_failure_model(ctx, trained))
     if "evaluate" not in stages:
         return
     modes = build_modes(ctx, s, models)
     if s.oracle.episodes:
         modes[ORACLE_MODE] = oracle_mode(modes[s.oracle.like])
-    own_predictors = mode_predictors(ctx, s, skills, predictors)
-    if s.oracle.episodes and s.oracle.like in own_predictors:  # the oracle refines subgoals as its mode does
-        own_predictors[ORACLE_MODE] = own_predictors[s.oracle.like]
-    setup = ExecutionSetup(
-        world=ctx.world,
-        skills={name: ctx.action(name).collection.skill for name in skills},
-        optimizer=scenario_optimizer(ctx, s),
-        predictors=predictors,
-        modes=modes,
-        seed=ctx.seed,
-        mode_predictors=own_predictors,
-    )
-    jobs = [EpisodeJob(t.episode, t.plan, mode, setup=t.setup, belief=t.belief) for t in tasks for mode in s.modes]
-    results = run_parallel(setup, jobs, ctx.executor, f"evaluate {ctx.scenario}", ctx.show_progress)
+    others = criterion_predictors(ctx, s, skills)
+    optimizer = scenario_optimizer(ctx, s)
+
+    def setup_with(durations: Mapping[str, Predictor]) -> ExecutionSetup:
+        own = mode_predictors(s, durations, others)
+        if s.oracle.episodes and s.oracle.like in own:  # the oracle refines subgoals as its mode does
+            own[ORACLE_MODE] = own[s.oracle.like]
+        return ExecutionSetup(world=ctx.world, skills={name: ctx.action(name).collection.skill for name in skills},
+                              optimizer=optimizer, predictors=dict(durations), modes=modes, seed=ctx.seed, mode_predictors=own)
+
+    jobs = episode_jobs(tasks, list(s.modes))
+    online = run_online(ctx, s, tasks, trained, setup_with) if s.online_settings.enabled else None
+    if online is not None:
+        results, setups = online.results, online.setups
+    else:
+        setup = setup_with({skill: model.predictor(features) for skill, (model, features) in trained.items()})
+        results = run_parallel(setup, jobs, ctx.executor, f"evaluate {ctx.scenario}", ctx.show_progress)
+        setups = {t.episode: setup for t in tasks}
     table = outcomes_table(results)
     ctx.tracker.log_table(table, "tables/episodes.csv")
     per_mode = _mode_summary(table, list(s.modes))
     comparisons = [compare_modes(table, s.baseline, m, s.retry_penalty_s) for m in s.modes if m != s.baseline]
     _report(ctx, s, per_mode, comparisons, results)
+    if online is not None:
+        report_online(ctx, s, online.blocks)
     if s.oracle.episodes:
-        _oracle(ctx, s, setup, tasks[: s.oracle.episodes], table)
-    _figures(ctx, s, setup, tasks, jobs, table, results)
+        _oracle(ctx, s, setups, tasks[: s.oracle.episodes], table)
+    _figures(ctx, s, setups, tasks, jobs, table, results)
 
 
 def _report_failure_model(ctx: RunContext, trained: TrainedClassifier) -> None:
@@ -152,17 +167,19 @@ def _table_iii_row(scenario: str, c: ModeComparison, paper: dict) -> dict[str, o
     }
 
 
-def _oracle(ctx: RunContext, s: ExecutionScenario, setup: ExecutionSetup, tasks: Sequence[EpisodeTask], table: pd.DataFrame) -> None:
-    """The oracle's time per episode, and the share of its gain that ``oracle.like`` achieves."""
+def _oracle(ctx: RunContext, s: ExecutionScenario, setups: Mapping[int, ExecutionSetup], tasks: Sequence[EpisodeTask],
+            table: pd.DataFrame) -> None:
+    """The oracle's time per episode, and the share of its gain that ``oracle.like`` achieves
+    (``setups``: each episode's setup, whose models refine the oracle's asserted subgoals)."""
     points = s.oracle.points_per_parameter
     unknown = sorted(set(points) - set(tasks[0].plan.free_names)) if isinstance(points, Mapping) else []
     if unknown:
         raise ConfigError(f"scenario.oracle.points_per_parameter names {unknown}, not free parameters of the task "
                           f"({list(tasks[0].plan.free_names)})")
     grid = grid_jobs(tasks, points, s.oracle.selection_streams)
-    searched = run_parallel(setup, grid, ctx.executor, "oracle (grid in simulation)", ctx.show_progress)
+    searched = run_with_setups(setups, grid, ctx.executor, "oracle (grid in simulation)", ctx.show_progress)
     chosen = chosen_jobs(tasks, grid, searched)
-    outcomes = {e: o for e, _, o in run_parallel(setup, chosen, ctx.executor, "oracle (its choice, episode noise)", False)}
+    outcomes = {e: o for e, _, o in run_with_setups(setups, chosen, ctx.executor, "oracle (its choice, episode noise)", False)}
     wide = table.pivot(index="episode", columns="mode", values=["duration_s", "success"])
     rows = []
     for task in tasks:
@@ -188,14 +205,14 @@ def _oracle(ctx: RunContext, s: ExecutionScenario, setup: ExecutionSetup, tasks:
           f"(95 % bootstrap interval {100 * share.low:.0f}-{100 * share.high:.0f} %)")
 
 
-def _figures(ctx: RunContext, s: ExecutionScenario, setup: ExecutionSetup, tasks: Sequence[EpisodeTask],
+def _figures(ctx: RunContext, s: ExecutionScenario, setups: Mapping[int, ExecutionSetup], tasks: Sequence[EpisodeTask],
              jobs: Sequence[EpisodeJob], table: pd.DataFrame, results) -> None:
     """Trajectories of a few episodes (their jobs run again, recording; seeded, so the same
     executions), Fig. 11 for episodes with asserted subgoals, Fig. 9 for the first episode."""
     modes = list(s.modes)
     n = s.figures.trajectories
     shown = [t.episode for t in tasks[:n]]
-    recorded = _rerun(ctx, setup, [j for j in jobs if j.episode in shown])
+    recorded = _rerun(ctx, setups, [j for j in jobs if j.episode in shown])
     if s.task.letters is not None:
         figure = execution_plots.letters_figure(recorded, [t.plan for t in tasks[:n]], modes)
         _log_figure(ctx, figure, "figures/letters_joint_space.png")
@@ -203,19 +220,20 @@ def _figures(ctx: RunContext, s: ExecutionScenario, setup: ExecutionSetup, tasks
         _log_figure(ctx, execution_plots.top_down_figure(recorded, modes), "figures/trajectories_top_down.png")
         asserted = execution_plots.shown_asserted(table, n)
         if asserted:
-            again = _rerun(ctx, setup, [j for j in jobs if j.episode in asserted])
+            again = _rerun(ctx, setups, [j for j in jobs if j.episode in asserted])
             figure = execution_plots.top_down_figure(again, modes, "asserted subgoals (arrows: the pose the leg drives to), ball (orange)")
             _log_figure(ctx, figure, "figures/asserted_subgoals.png")
     vary = s.figures.search_space_parameter
     if vary and tasks:
         chosen = {m: dict(o.free_values) for e, m, o in results if e == tasks[0].episode}
-        figure = execution_plots.search_space_figure(tasks[0].plan, setup.predictors, vary, chosen)
+        figure = execution_plots.search_space_figure(tasks[0].plan, setups[tasks[0].episode].predictors, vary, chosen)
         _log_figure(ctx, figure, f"figures/search_space_{vary}.png")
 
 
-def _rerun(ctx: RunContext, setup: ExecutionSetup, jobs: Sequence[EpisodeJob]):
-    """The jobs executed again, recording trajectories (seeded: the same executions)."""
-    return run_parallel(setup, jobs, ctx.executor, "figures", False, record_trajectory=True)
+def _rerun(ctx: RunContext, setups: Mapping[int, ExecutionSetup], jobs: Sequence[EpisodeJob]):
+    """The jobs executed again with their episodes' setups, recording trajectories (seeded:
+    the same executions)."""
+    return run_with_setups(setups, jobs, ctx.executor, "figures", False, record_trajectory=True)
 
 
 def _log_figure(ctx: RunContext, figure, path: str) -> None:
