@@ -61,8 +61,9 @@ class SweepSummary(Callback):
             table = sweep_table(runs)
             print(table.to_string(index=False))
             front = pareto.front_table(runs)
-            if front is None and pareto.why_no_front(runs):
-                print(f"\n{pareto.why_no_front(runs)}")
+            no_front = pareto.why_no_front(runs) if front is None else ""
+            if no_front:
+                print(f"\n{no_front}")
             elif front is not None:
                 print(f"\nMeasured Pareto front (executed means per mode; time cost and energy saving paired "
                       f"with the baseline over the episodes both succeeded):\n{front.to_string(index=False)}")
