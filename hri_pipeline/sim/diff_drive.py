@@ -34,14 +34,12 @@ class DriveLimits:
 
 
 class DiffDriveActuator:
-    """Wheel-speed state of the base; ``substep`` ramps it towards the (delayed) command."""
+    """Wheel-speed state of the base; ``ramp`` ramps it towards the (delayed) command."""
 
     def __init__(self, limits: DriveLimits, noise: BaseNoise, drive: WheelDrive | None = None) -> None:
         self.limits = limits
         self.noise = noise
         self.drive = drive
-        self.substep_work_j = 0.0
-        """The wheel drives' work during the last ``substep`` (0 without a ``drive``)."""
         self.reset(0.0, 0.0)
 
     def reset(self, v_mps: float, omega_radps: float = 0.0) -> None:
@@ -68,18 +66,27 @@ class DiffDriveActuator:
         self._queue.append((max(v, 0.0), omega))
         self._target = self._queue.popleft()
 
-    def substep(self, dt_s: float) -> tuple[float, float]:
-        """Ramp wheel speeds for one physics substep; return the body (v, omega) after slip."""
+    def ramp(self, substeps: int, dt_s: float) -> list[tuple[float, float, float]]:
+        """Ramp the wheel speeds through ``substeps`` physics substeps towards the (delayed)
+        command: per substep the body (v, omega) after slip and the wheel drives' work (J; 0
+        without a ``drive``). The command and slip are fixed within a control period, so the
+        whole period is computed at once, outside the physics loop."""
         lim = self.limits
         v_t, w_t = self._target
-        dv = _clamp(v_t - self.v_mps, lim.a_max_mps2 * dt_s)
-        dw = _clamp(w_t - self.omega_radps, lim.alpha_max_radps2 * dt_s)
-        self.v_mps += dv
-        self.omega_radps += dw
-        if self.drive is not None:
-            self.substep_work_j = self.drive.power_w(self.v_mps, self.omega_radps, dv / dt_s, dw / dt_s) * dt_s
+        dv_max, dw_max = lim.a_max_mps2 * dt_s, lim.alpha_max_radps2 * dt_s
         grip = 1.0 - min(max(self.slip, 0.0), 0.5)
-        return self.v_mps * grip, self.omega_radps * grip
+        power_w = self.drive.power_w if self.drive is not None else None
+        v, w = self.v_mps, self.omega_radps
+        out = []
+        for _ in range(substeps):
+            dv = _clamp(v_t - v, dv_max)
+            dw = _clamp(w_t - w, dw_max)
+            v += dv
+            w += dw
+            work_j = power_w(v, w, dv / dt_s, dw / dt_s) * dt_s if power_w is not None else 0.0
+            out.append((v * grip, w * grip, work_j))
+        self.v_mps, self.omega_radps = v, w
+        return out
 
 
 def _clamp(value: float, bound: float) -> float:
@@ -133,15 +140,15 @@ def drive_base(
     ``contact`` (optional) is queried after each substep until it first returns True; the
     return value is whether it did during this period (False without a check)."""
     actuator.command(v_mps, omega_radps, rng)
-    c, dt = world.client, world.dt_physics_s
+    c = world.client
+    pose_of, set_velocity = c.getBasePositionAndOrientation, c.resetBaseVelocity  # type: ignore[attr-defined]
+    add_energy, step = world.add_energy, world.step_physics
     touched = False
-    for _ in range(world.substeps_per_control):
-        _, orn = c.getBasePositionAndOrientation(body_id)  # type: ignore[attr-defined]
-        phi = yaw_of(orn)
-        v, omega = actuator.substep(dt)
-        world.add_energy(actuator.substep_work_j)
-        c.resetBaseVelocity(body_id, (v * math.cos(phi), v * math.sin(phi), 0.0), (0.0, 0.0, omega))  # type: ignore[attr-defined]
-        world.step_physics()
+    for v, omega, work_j in actuator.ramp(world.substeps_per_control, world.dt_physics_s):
+        phi = yaw_of(pose_of(body_id)[1])
+        add_energy(work_j)
+        set_velocity(body_id, (v * math.cos(phi), v * math.sin(phi), 0.0), (0.0, 0.0, omega))
+        step()
         if contact is not None and not touched:
             touched = contact()
     if sensor is not None and sensor.active:

@@ -330,8 +330,7 @@ class KitchenWorld(SimWorld):
     def sense_robot(self, rng: np.random.Generator) -> RobotState:
         """The base state as the controller observes it (sensing noise; latency and localisation
         drift where the noise model has them)."""
-        s = self.robot_state()
-        return RobotState(*self.sensor.sense((s.x, s.y, s.phi, s.v), rng))
+        return RobotState(*self.sensor.sense(planar_state(self.client, self.robot_id), rng))
 
     def drive(
         self, v_mps: float, omega_radps: float, rng: np.random.Generator, watch_ball: bool = False

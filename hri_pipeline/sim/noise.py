@@ -8,6 +8,7 @@ never touches the generator.
 
 from __future__ import annotations
 
+import math
 from collections import deque
 from dataclasses import dataclass, fields, replace
 from typing import Any, Mapping
@@ -86,30 +87,30 @@ class BaseNoise:
     def next_slip(self, slip: float, rng: np.random.Generator) -> float:
         if not self.enabled:
             return 0.0
-        innovation = self.slip_std * np.sqrt(1.0 - self.slip_corr**2) * rng.standard_normal()
-        return float(self.slip_mean + self.slip_corr * (slip - self.slip_mean) + innovation)
+        innovation = self.slip_std * math.sqrt(1.0 - self.slip_corr**2) * rng.standard_normal()
+        return self.slip_mean + self.slip_corr * (slip - self.slip_mean) + innovation
 
     def perturb_command(
         self, v_mps: float, omega_radps: float, rng: np.random.Generator
     ) -> tuple[float, float]:
         if not self.enabled:
             return v_mps, omega_radps
-        e_v, e_w, e_w_abs = rng.standard_normal(3)
+        e_v, e_w, e_w_abs = rng.standard_normal(3).tolist()  # plain floats: this runs every control tick
         v = v_mps * (1.0 + self.v_rel_std * e_v)
         omega = omega_radps * (1.0 + self.omega_rel_std * e_w) + self.omega_abs_std_radps * e_w_abs
-        return float(v), float(omega)
+        return v, omega
 
     def perturb_observation(
         self, x_m: float, y_m: float, phi_rad: float, v_mps: float, rng: np.random.Generator
     ) -> tuple[float, float, float, float]:
         if not self.enabled:
             return x_m, y_m, phi_rad, v_mps
-        e = rng.standard_normal(4)
+        e_x, e_y, e_phi, e_v = rng.standard_normal(4).tolist()
         return (
-            float(x_m + self.position_std_m * e[0]),
-            float(y_m + self.position_std_m * e[1]),
-            float(phi_rad + self.heading_std_rad * e[2]),
-            float(v_mps + self.speed_std_mps * e[3]),
+            x_m + self.position_std_m * e_x,
+            y_m + self.position_std_m * e_y,
+            phi_rad + self.heading_std_rad * e_phi,
+            v_mps + self.speed_std_mps * e_v,
         )
 
 

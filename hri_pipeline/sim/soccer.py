@@ -17,7 +17,7 @@ from typing import Any, Mapping
 import numpy as np
 import pybullet as p
 
-from hri_pipeline.sim.diff_drive import DiffDriveActuator, DriveLimits, drive_base, planar_state
+from hri_pipeline.sim.diff_drive import DiffDriveActuator, DriveLimits, drive_base, planar_state, yaw_of
 from hri_pipeline.sim.energy import WheelDrive
 from hri_pipeline.sim.noise import BaseNoise, PoseSensor
 from hri_pipeline.sim.world import SimWorld
@@ -192,8 +192,7 @@ class SoccerWorld(SimWorld):
     def sense_robot(self, rng: np.random.Generator) -> RobotState:
         """The state as the controller observes it (sensing noise; latency and localisation
         drift where the noise model has them)."""
-        s = self.robot_state()
-        return RobotState(*self.sensor.sense((s.x, s.y, s.phi, s.v), rng))
+        return RobotState(*self.sensor.sense(planar_state(self.client, self.robot_id), rng))
 
     def begin_episode(self, rng: np.random.Generator) -> None:
         """Draw per-episode noise state; call at the start of each skill execution."""
@@ -240,9 +239,10 @@ class SoccerWorld(SimWorld):
 
     def pocket_point(self, extra_m: float = 0.0) -> tuple[float, float]:
         """World position where the ball centre sits in the bar (plus ``extra_m`` forward)."""
-        s = self.robot_state()
+        pos, orn = self.client.getBasePositionAndOrientation(self.robot_id)  # the pose only (every dribbling tick)
+        phi = yaw_of(orn)
         d = self.pocket_distance_m + extra_m
-        return s.x + d * math.cos(s.phi), s.y + d * math.sin(s.phi)
+        return pos[0] + d * math.cos(phi), pos[1] + d * math.sin(phi)
 
     # -- dribbling -------------------------------------------------------------------------
     @property

@@ -167,7 +167,7 @@ class SimWorld:
 
     def in_contact(self, body_a: int, body_b: int) -> bool:
         """Whether the two bodies have a contact point after the last physics step."""
-        return len(self.client.getContactPoints(bodyA=body_a, bodyB=body_b)) > 0
+        return len(self.client.getContactPoints(body_a, body_b)) > 0
 
     # -- lifetime --------------------------------------------------------------------------
     def close(self) -> None:
