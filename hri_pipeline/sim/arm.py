@@ -158,11 +158,16 @@ class PowerCubeArmWorld(SimWorld):
 
         Plain float lists: this runs on every control tick.
         """
-        (q1, qd1, *_), (q2, qd2, *_) = self._get_joint_states(self.arm, self.joint_indices)
-        self._read_at = (self._physics_steps, qd1, qd2)  # step_torque's damping needs these too
-        if not self.noise:
+        return self._read_joints(rng.standard_normal(4).tolist() if self.noise else None)
+
+    def _read_joints(self, noise: Sequence[float] | None) -> tuple[list[float], list[float]]:
+        """The joint reading plus ``noise`` (four standard normals: q1, q2, qd1, qd2; None: ideal)."""
+        s1, s2 = self._get_joint_states(self.arm, self.joint_indices)
+        q1, qd1, q2, qd2 = s1[0], s1[1], s2[0], s2[1]
+        self._read_at = (self._physics_steps, qd1, qd2)  # _apply_torque's damping needs these too
+        if noise is None:
             return [q1, q2], [qd1, qd2]
-        n1, n2, m1, m2 = rng.standard_normal(4).tolist()
+        n1, n2, m1, m2 = noise
         eq, ev = self.encoder_noise_rad, self.velocity_noise_radps
         return [q1 + eq * n1, q2 + eq * n2], [qd1 + ev * m1, qd2 + ev * m2]
 
@@ -182,22 +187,39 @@ class PowerCubeArmWorld(SimWorld):
     ) -> list[float]:
         """Joint torques (Nm) producing ``qdd_radps2`` at (q, qd): the rigid-body model only
         (no friction, no disturbance)."""
-        return list(self._inverse_dynamics(self.arm, list(q_rad), list(qd_radps), list(qdd_radps2)))
+        return list(self._inverse_dynamics(self.arm, q_rad, qd_radps, qdd_radps2))
 
     def step_torque(self, torque_nm: Sequence[float], rng: np.random.Generator) -> None:
         """Apply ``torque_nm`` for one control period (zero-order hold over the physics substeps):
         saturated at ``torque_max_nm``, plus bias and white noise, minus viscous friction."""
+        self._apply_torque(torque_nm, rng.standard_normal(2).tolist() if self.noise else None)
+
+    def step_and_measure(
+        self, torque_nm: Sequence[float], rng: np.random.Generator
+    ) -> tuple[list[float], list[float]]:
+        """``step_torque`` then ``measure_joints`` (one control tick of a torque loop), with the
+        tick's six noise draws taken in one call: the same numbers, in the same order."""
+        if not self.noise:
+            self._apply_torque(torque_nm, None)
+            return self._read_joints(None)
+        noise = rng.standard_normal(6).tolist()
+        self._apply_torque(torque_nm, noise[:2])
+        return self._read_joints(noise[2:])
+
+    def _apply_torque(self, torque_nm: Sequence[float], noise: Sequence[float] | None) -> None:
+        """``step_torque`` with its white torque noise given (two standard normals; None: ideal)."""
         t1 = min(max(float(torque_nm[0]), -self._tau_max[0]), self._tau_max[0])
         t2 = min(max(float(torque_nm[1]), -self._tau_max[1]), self._tau_max[1])
-        if self.noise:
-            w1, w2 = rng.standard_normal(2).tolist()
+        if noise is not None:
+            w1, w2 = noise
             t1 += self._bias_nm[0] + self._tau_noise[0] * w1
             t2 += self._bias_nm[1] + self._tau_noise[1] * w2
         read = self._read_at
         if read is not None and read[0] == self._physics_steps:  # measured since the last step
             qd1, qd2 = read[1], read[2]
         else:
-            (_, qd1, *_), (_, qd2, *_) = self._get_joint_states(self.arm, self.joint_indices)
+            s1, s2 = self._get_joint_states(self.arm, self.joint_indices)
+            qd1, qd2 = s1[1], s2[1]
         forces = [t1 - self._damping[0] * qd1, t2 - self._damping[1] * qd2]
         self.add_energy((abs(t1 * qd1) + abs(t2 * qd2)) * self.dt_control_s)  # the motors' work (sim.energy), held over the period
         for _ in range(self.substeps_per_control):

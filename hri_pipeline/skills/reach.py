@@ -22,6 +22,7 @@ from hri_pipeline.skills.joint_trajectory import JointTrajectory, plan_synchroni
 TRAJECTORY_COLUMNS = ("t", "q1", "q2", "qd1", "qd2")
 _LIMIT_SLACK = 1e-6
 _HARD_LIMIT_MARGIN_RAD = 0.05
+_REFERENCE_BLOCK_TICKS = 240
 
 
 class Reach:
@@ -97,8 +98,11 @@ class Reach:
         kp, kd, ki = 3.0 * w * w, 3.0 * w, w**3
         dt = world.dt_control_s
         n_ticks = int(np.ceil(self.timeout_s / dt - 1e-9))
-        q_ref, qd_ref, qdd_ref = self._reference(world, plan, np.arange(n_ticks) * dt)
-        integral = [0.0, 0.0]
+        ticks_s = np.arange(n_ticks) * dt
+        # the reference is sampled as far as the plan goes and then a block at a time (most
+        # episodes end near the plan's end, long before the timeout)
+        reference = self._reference(world, plan, ticks_s[: int(plan.duration_s / dt) + _REFERENCE_BLOCK_TICKS])
+        integral1 = integral2 = 0.0
         world.reset_energy()
         rows: list[list[float]] | None = [] if record_trajectory else None
         for k in range(n_ticks + 1):
@@ -108,21 +112,25 @@ class Reach:
                 return self._outcome(k * dt, None, q, qd, rows, world.energy_j)
             if k == n_ticks:
                 break
-            qdd_cmd = [0.0, 0.0]
-            for j in (0, 1):
-                e = q_ref[j][k] - q[j]
-                integral[j] += e * dt
-                qdd_cmd[j] = qdd_ref[j][k] + kp * e + kd * (qd_ref[j][k] - qd[j]) + ki * integral[j]
-            world.step_torque(world.inverse_dynamics(q, qd, qdd_cmd), rng)
-            q, qd = world.measure_joints(rng)
+            if k == len(reference):
+                reference += self._reference(world, plan, ticks_s[k : k + _REFERENCE_BLOCK_TICKS])
+            q1_ref, q2_ref, qd1_ref, qd2_ref, qdd1_ref, qdd2_ref = reference[k]
+            e1, e2 = q1_ref - q[0], q2_ref - q[1]  # the two joints spelt out: this runs every tick
+            integral1 += e1 * dt
+            integral2 += e2 * dt
+            qdd_cmd = [
+                qdd1_ref + kp * e1 + kd * (qd1_ref - qd[0]) + ki * integral1,
+                qdd2_ref + kp * e2 + kd * (qd2_ref - qd[1]) + ki * integral2,
+            ]
+            q, qd = world.step_and_measure(world.inverse_dynamics(q, qd, qdd_cmd), rng)
         return self._outcome(n_ticks * dt, FAILURE_TIMEOUT, q, qd, rows, world.energy_j)
 
     # -- helpers ---------------------------------------------------------------------------
     @staticmethod
     def _reference(
         world: PowerCubeArmWorld, plan: JointTrajectory, t_s: np.ndarray
-    ) -> tuple[list[list[float]], list[list[float]], list[list[float]]]:
-        """Per joint, reference position, velocity and acceleration at ``t_s`` as float lists.
+    ) -> list[tuple[float, float, float, float, float, float]]:
+        """Reference (q1, q2, qd1, qd2, qdd1, qdd2) at each of ``t_s``, as plain floats.
 
         Past the plan's end the reference moves on at ``qd_g``; it is held inside the hard
         limits so that a missed waypoint cannot drive the arm into its end stops.
@@ -135,14 +143,15 @@ class Reach:
             q_ref.append(np.clip(q, lo, hi).tolist())
             qd_ref.append((qd * inside).tolist())
             qdd_ref.append((qdd * inside).tolist())
-        return q_ref, qd_ref, qdd_ref
+        return list(zip(*q_ref, *qd_ref, *qdd_ref))
 
     def _arrived(
         self, q: list[float], qd: list[float], q_goal: list[float], qd_goal: list[float]
     ) -> bool:
         tol_q, tol_qd = self.position_tolerance_rad, self.velocity_tolerance_radps
-        return all(
-            abs(q[j] - q_goal[j]) <= tol_q and abs(qd[j] - qd_goal[j]) <= tol_qd for j in (0, 1)
+        return (  # the two joints spelt out: this runs on every control tick
+            abs(q[0] - q_goal[0]) <= tol_q and abs(qd[0] - qd_goal[0]) <= tol_qd
+            and abs(q[1] - q_goal[1]) <= tol_q and abs(qd[1] - qd_goal[1]) <= tol_qd
         )
 
     @staticmethod
