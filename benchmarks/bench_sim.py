@@ -4,10 +4,15 @@ beside the raw physics of the same world.
     python benchmarks/bench_sim.py [--episodes 60] [--skills goto_pose,dribble_ball,approach_ball,reach]
 
 Episodes are sampled and executed exactly as the collection stage does (same configs, same
-chunked parallel collector); world start-up and process start-up are included in the time.
+chunked parallel collector); each chunk's world start-up is included in the time. The worker
+processes start once per run (as in a pipeline run, whose collections share them): their
+start-up is measured first and printed on its own, so that no skill's rate depends on its
+place in the list.
 The raw baseline steps the skill's world, in the same process, without any controller: a
 base gets a velocity set at every physics substep and one robot-ball contact query per
-control tick (as the skills do); an arm gets its joint torques set at every substep.
+control tick; an arm gets its joint torques set at every substep. It steps the skill's own
+scene: for dribble_ball with the ball held at the bar (``HELD_BALL``), whose physics alone
+runs at ~0.6x the rate of the field with the ball parked away.
 ``skill/raw`` is the skill's rate on one core over the raw rate; ``x1 worker`` is the
 throughput over one worker's.
 """
@@ -28,6 +33,10 @@ from hri_pipeline.pipeline.collection import collect
 from hri_pipeline.pipeline.context_builder import action_specs
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
+HELD_BALL = ("dribble_ball",)
+"""Skills whose raw baseline holds the ball at the bar, as their episodes do: the ball's
+contacts with both bar plates and the ground, and the hold constraint, make each physics step
+about 1.7x as costly as with the ball parked off the field."""
 ROBOT_OF = {"goto_pose": "pioneer", "dribble_ball": "pioneer", "approach_ball": "pioneer", "reach": "powercube"}
 
 
@@ -48,9 +57,14 @@ def measure(skill: str, episodes: int, workers: int) -> tuple[float, float, floa
     return simulated, wall, simulated / wall
 
 
-def raw_physics_rate(skill: str, sim_seconds: float = 60.0) -> float:
-    """Simulated seconds per wall second of the skill's world stepped without a controller."""
-    world = instantiate(dict(spec_for(skill, chunk_size=1).collection.world), _convert_="all")
+def raw_physics_rate(skill: str, sim_seconds: float = 60.0, held_ball: bool = True) -> float:
+    """Simulated seconds per wall second of the skill's world stepped without a controller
+    (in the skill's scene: see ``HELD_BALL``; ``held_ball=False`` parks the ball anyway)."""
+    spec = spec_for(skill, chunk_size=1).collection
+    world = instantiate(dict(spec.world), _convert_="all")
+    if held_ball and skill in HELD_BALL:
+        actor = instantiate(dict(spec.skill), _convert_="all")
+        actor.reset_to(world, dict.fromkeys(actor.parameter_names, 0.0))  # at rest at the origin, the ball at the bar
     c, n_sub = world.client, world.substeps_per_control
     ticks = int(sim_seconds * world.control_hz)
     try:
@@ -81,9 +95,14 @@ def main() -> None:
     parser.add_argument("--skills", default="goto_pose,dribble_ball,approach_ball,reach")
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="the 'all cores' worker count")
     args = parser.parse_args()
+    skills = args.skills.split(",")
+    if args.workers > 1:  # the worker processes start once per run, not once per skill
+        _, wall, _ = measure(skills[0], 2 * args.workers, args.workers)
+        print(f"start-up of {args.workers} worker processes (imports, first world; once per run, not in the rates below): {wall:.1f} s")
     print(f"{'skill':<15}{'workers':>8}{'episodes':>9}{'sim s':>9}{'wall s':>8}{'sim-s/s':>9}{'per core':>9}"
           f"{'raw s/s':>9}{'skill/raw':>10}{'x1 worker':>10}")
-    for skill in args.skills.split(","):
+    parked = {}
+    for skill in skills:
         raw = raw_physics_rate(skill)
         one_worker = None
         for workers in sorted({1, args.workers}):
@@ -91,7 +110,10 @@ def main() -> None:
             one_worker = one_worker or rate
             print(f"{skill:<15}{workers:>8}{args.episodes:>9}{simulated:>9.0f}{wall:>8.1f}{rate:>9.0f}{rate / workers:>9.0f}"
                   f"{raw:>9.0f}{rate / workers / raw:>10.2f}{rate / one_worker:>10.2f}")
-
+        if skill in HELD_BALL:
+            parked[skill] = (raw_physics_rate(skill, held_ball=False), one_worker)
+    for skill, (raw, rate) in parked.items():
+        print(f"{skill}: raw with the ball parked off the field {raw:.0f} s/s, skill/raw against it {rate / raw:.2f}")
 
 if __name__ == "__main__":
     main()
