@@ -44,6 +44,7 @@ from hri_pipeline.pipeline.code_fingerprint import target_modules
 from hri_pipeline.pipeline.collection import (
     ChunkStore,
     CollectionSpec,
+    Row,
     draw_contexts,
     episode_entropy,
     run_episodes,
@@ -217,6 +218,6 @@ def _collect_round(
     return store.read(range(len(chunks)))
 
 
-def _indexed_episodes(spec: CollectionSpec, chunk: int, episodes: Sequence[tuple[int, Sequence[int]]]) -> tuple[int, pd.DataFrame]:
+def _indexed_episodes(spec: CollectionSpec, chunk: int, episodes: Sequence[tuple[int, Sequence[int]]]) -> tuple[int, list[Row]]:
     return chunk, run_episodes(spec, episodes)
 
