@@ -11,8 +11,9 @@ place in the list.
 The raw baseline steps the skill's world, in the same process, without any controller: a
 base gets a velocity set at every physics substep and one robot-ball contact query per
 control tick; an arm gets its joint torques set at every substep. It steps the skill's own
-scene: for dribble_ball with the ball held at the bar (``HELD_BALL``), whose physics alone
-runs at ~0.6x the rate of the field with the ball parked away.
+scene (``OWN_SCENE``): dribble_ball's with the ball held at the bar, reach's with the arm
+inside its range; the earlier baseline (ball parked away, arm pushed into its end stops) is
+printed after the table.
 ``skill/raw`` is the skill's rate on one core over the raw rate; ``x1 worker`` is the
 throughput over one worker's.
 """
@@ -33,10 +34,16 @@ from hri_pipeline.pipeline.collection import collect
 from hri_pipeline.pipeline.context_builder import action_specs
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
-HELD_BALL = ("dribble_ball",)
-"""Skills whose raw baseline holds the ball at the bar, as their episodes do: the ball's
-contacts with both bar plates and the ground, and the hold constraint, make each physics step
-about 1.7x as costly as with the ball parked off the field."""
+OWN_SCENE = {
+    "dribble_ball": "the ball parked off the field",
+    "reach": "the arm pushed into its end stops",
+}
+"""Skills whose raw baseline differs from the plain world's, and what it was before. With the
+ball held at the bar, as in dribble_ball's episodes, its contacts with both bar plates and the
+ground and the hold constraint make a physics step ~1.7x as costly as with the ball parked.
+The arm's 0.1 Nm drove it into its end stops within a second, where the joint-limit
+constraints make a step ~1.2x as costly as anywhere in the range reach moves in; it now gets
+zero torques."""
 ROBOT_OF = {"goto_pose": "pioneer", "dribble_ball": "pioneer", "approach_ball": "pioneer", "reach": "powercube"}
 
 
@@ -57,12 +64,12 @@ def measure(skill: str, episodes: int, workers: int) -> tuple[float, float, floa
     return simulated, wall, simulated / wall
 
 
-def raw_physics_rate(skill: str, sim_seconds: float = 60.0, held_ball: bool = True) -> float:
+def raw_physics_rate(skill: str, sim_seconds: float = 60.0, own_scene: bool = True) -> float:
     """Simulated seconds per wall second of the skill's world stepped without a controller
-    (in the skill's scene: see ``HELD_BALL``; ``held_ball=False`` parks the ball anyway)."""
+    (in the skill's scene, see ``OWN_SCENE``; ``own_scene=False``: the earlier baseline)."""
     spec = spec_for(skill, chunk_size=1).collection
     world = instantiate(dict(spec.world), _convert_="all")
-    if held_ball and skill in HELD_BALL:
+    if own_scene and skill == "dribble_ball":
         actor = instantiate(dict(spec.skill), _convert_="all")
         actor.reset_to(world, dict.fromkeys(actor.parameter_names, 0.0))  # at rest at the origin, the ball at the bar
     c, n_sub = world.client, world.substeps_per_control
@@ -78,10 +85,11 @@ def raw_physics_rate(skill: str, sim_seconds: float = 60.0, held_ball: bool = Tr
                 if ball is not None:
                     world.in_contact(world.robot_id, ball)
         else:  # an arm
+            torque_nm = [0.0, 0.0] if own_scene else [0.1, 0.1]
             for _ in range(ticks):
                 c.getJointStates(world.arm, world.joint_indices)
                 for _ in range(n_sub):
-                    c.setJointMotorControlArray(world.arm, world.joint_indices, c.TORQUE_CONTROL, forces=[0.1, 0.1])
+                    c.setJointMotorControlArray(world.arm, world.joint_indices, c.TORQUE_CONTROL, forces=torque_nm)
                     world.step_physics()
         wall = time.perf_counter() - started
     finally:
@@ -101,7 +109,7 @@ def main() -> None:
         print(f"start-up of {args.workers} worker processes (imports, first world; once per run, not in the rates below): {wall:.1f} s")
     print(f"{'skill':<15}{'workers':>8}{'episodes':>9}{'sim s':>9}{'wall s':>8}{'sim-s/s':>9}{'per core':>9}"
           f"{'raw s/s':>9}{'skill/raw':>10}{'x1 worker':>10}")
-    parked = {}
+    earlier = {}
     for skill in skills:
         raw = raw_physics_rate(skill)
         one_worker = None
@@ -110,10 +118,10 @@ def main() -> None:
             one_worker = one_worker or rate
             print(f"{skill:<15}{workers:>8}{args.episodes:>9}{simulated:>9.0f}{wall:>8.1f}{rate:>9.0f}{rate / workers:>9.0f}"
                   f"{raw:>9.0f}{rate / workers / raw:>10.2f}{rate / one_worker:>10.2f}")
-        if skill in HELD_BALL:
-            parked[skill] = (raw_physics_rate(skill, held_ball=False), one_worker)
-    for skill, (raw, rate) in parked.items():
-        print(f"{skill}: raw with the ball parked off the field {raw:.0f} s/s, skill/raw against it {rate / raw:.2f}")
+        if skill in OWN_SCENE:
+            earlier[skill] = (raw_physics_rate(skill, own_scene=False), one_worker)
+    for skill, (raw, rate) in earlier.items():
+        print(f"{skill}: raw with {OWN_SCENE[skill]} (the earlier baseline) {raw:.0f} s/s, skill/raw against it {rate / raw:.2f}")
 
 if __name__ == "__main__":
     main()

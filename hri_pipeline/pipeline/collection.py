@@ -4,7 +4,7 @@ Episodes are grouped into fixed-size chunks; each chunk runs on the run's execut
 worker process or a Ray task) with its own world and is written to disk as soon as it is done
 (atomically), so an interrupted collection resumes at the first missing chunk and loses at
 most the chunks in flight. Episode ``i`` is seeded by ``(seed, split, i)`` only, so the dataset
-is the same for any executor and number of workers.
+is the same for any executor and number of workers. What a worker runs is in ``episodes``.
 """
 
 from __future__ import annotations
@@ -22,8 +22,6 @@ import pandas as pd
 
 from hri_pipeline.executors import Executor
 from hri_pipeline.pipeline.episodes import (  # noqa: F401 (re-exported: the collection API)
-    DATA_MODULES,
-    MAX_DRAWS,
     CollectionSpec,
     Row,
     _indexed_chunk,
@@ -32,7 +30,6 @@ from hri_pipeline.pipeline.episodes import (  # noqa: F401 (re-exported: the col
     draw_episode,
     draw_episodes,
     episode_entropy,
-    run_chunk,
     run_episodes,
 )
 from hri_pipeline.pipeline.progress import Progress
@@ -41,6 +38,7 @@ OUTCOME_COLUMNS = ("duration_s", "success", "failure", "energy_j")
 
 MISSING = "missing"
 PARTIAL = "partial: the last chunk of a smaller dataset"
+
 
 class ChunkStore:
     """Chunks of one dataset split on disk: ``<root>/<action>/<key>/<split>/chunk_00000.parquet``,

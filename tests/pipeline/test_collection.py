@@ -1,5 +1,8 @@
 """Collection on the real pybullet soccer world: determinism across workers, resume."""
 
+import subprocess
+import sys
+
 import pandas as pd
 import pytest
 
@@ -109,3 +112,9 @@ def test_a_chunk_is_accepted_only_with_its_ids_and_recorded_hash(tmp_path):
     store.write(3, frame_of([9]))  # the last chunk of a 10-episode dataset, asked for in one of 12
     assert store.problem(3, range(9, 12)).startswith("partial")
     assert store.has(3, range(9, 10))
+
+
+def test_a_collection_worker_imports_no_pandas():
+    """What a worker process runs starts without pandas (a third of its imports)."""
+    code = "import sys, hri_pipeline.pipeline.episodes; assert 'pandas' not in sys.modules"
+    subprocess.run([sys.executable, "-c", code], check=True)

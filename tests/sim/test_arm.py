@@ -106,3 +106,22 @@ def test_end_stops_hold_a_joint_driven_into_them(world):
         world.step_torque([5.0, 2.0], rng)
         q, _ = world.joint_state()
         assert np.all(q <= world.hard_max_rad + 0.03)
+
+
+def test_step_and_measure_is_step_torque_then_measure_joints(world):
+    """One generator call per tick draws the same numbers as the two calls it replaces."""
+    outcomes = []
+    for combined in (False, True):
+        rng = np.random.default_rng(11)
+        world.set_joint_state([0.2, -0.3], [0.1, 0.0])
+        world.reset_energy()
+        world.begin_episode(rng)
+        readings = [world.measure_joints(rng)]
+        for torque in ([0.4, -0.1], [-0.2, 0.05], [0.0, 0.1]):
+            if combined:
+                readings.append(world.step_and_measure(torque, rng))
+            else:
+                world.step_torque(torque, rng)
+                readings.append(world.measure_joints(rng))
+        outcomes.append((readings, world.energy_j, rng.random()))
+    assert outcomes[0] == outcomes[1]

@@ -7,6 +7,8 @@ import math
 import numpy as np
 import pytest
 
+from hri_pipeline.sim.diff_drive import DiffDriveActuator, DriveLimits
+from hri_pipeline.sim.energy import WheelDrive
 from hri_pipeline.sim.noise import BaseNoise
 from hri_pipeline.sim.soccer import SoccerWorld
 
@@ -82,3 +84,19 @@ def test_attach_and_detach_ball(world):
     assert world.ball_attached and world.ball_drift_m() < 0.01
     world.reset_episode()
     assert not world.ball_attached
+
+
+def test_a_control_periods_ramp_is_its_substeps_ramps():
+    """``ramp`` computes a whole period at once: the same wheel speeds and work as substep by
+    substep, and the speeds stay within the acceleration limits."""
+    limits, noise = DriveLimits(a_max_mps2=1.0, alpha_max_radps2=6.0), BaseNoise()
+    actuators = [DiffDriveActuator(limits, noise, WheelDrive(10.0, 0.33, 0.25)) for _ in range(2)]
+    for actuator in actuators:
+        actuator.reset(0.2, 0.0)
+        actuator.command(0.9, 1.5, np.random.default_rng(3))
+        actuator.command(0.9, 1.5, np.random.default_rng(4))  # past the one-tick latency
+    whole = actuators[0].ramp(6, 1 / 120)
+    assert whole == [step for _ in range(6) for step in actuators[1].ramp(1, 1 / 120)]
+    speeds = [v for v, _, _ in whole]
+    assert all(0 < b - a <= 1.0 / 120 + 1e-12 for a, b in zip(speeds, speeds[1:]))
+    assert all(work > 0 for _, _, work in whole)

@@ -160,6 +160,14 @@ def test_timeout_is_a_failure_outcome(world):
     assert outcome.duration_s == pytest.approx(0.5, abs=world.dt_control_s)
 
 
+def test_reference_sampled_in_blocks_is_the_reference_sampled_at_once(world):
+    """Tracking samples the reference a block at a time; the samples do not depend on it."""
+    plan = plan_synchronised(np.array([-2.0, 0.5]), np.zeros(2), np.array([2.0, -0.5]), np.array([0.3, 0.0]), V_MAX, A_MAX)
+    t_s = np.arange(2400) * world.dt_control_s
+    blocks = Reach._reference(world, plan, t_s[:700]) + Reach._reference(world, plan, t_s[700:])
+    assert blocks == Reach._reference(world, plan, t_s)
+
+
 def test_same_seed_same_outcome_other_seed_slightly_different(world, reach):
     p = params((0.2, -0.4), (0.3, 0.0), (-1.3, 1.1), (0.0, 0.4))
     a = run(reach, world, p, seed=7, record_trajectory=True)
