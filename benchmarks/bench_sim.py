@@ -1,7 +1,7 @@
 """Simulation speed per skill: simulated seconds per wall second, one worker and all cores,
 beside the raw physics of the same world.
 
-    python benchmarks/bench_sim.py [--episodes 60] [--skills goto_pose,dribble_ball,approach_ball,reach]
+    python benchmarks/bench_sim.py [--episodes 200] [--skills goto_pose,dribble_ball,approach_ball,reach]
 
 Episodes are sampled and executed exactly as the collection stage does (same configs, same
 chunked parallel collector); each chunk's world start-up is included in the time. The worker
@@ -14,8 +14,8 @@ control tick; an arm gets its joint torques set at every substep. It steps the s
 scene (``OWN_SCENE``): dribble_ball's with the ball held at the bar, reach's with the arm
 inside its range; the earlier baseline (ball parked away, arm pushed into its end stops) is
 printed after the table.
-``skill/raw`` is the skill's rate on one core over the raw rate; ``x1 worker`` is the
-throughput over one worker's.
+``skill/raw`` is the skill's rate on one core over the raw rate (measured before and after
+the skill's 1-worker run, averaged); ``x1 worker`` is the throughput over one worker's.
 """
 
 from __future__ import annotations
@@ -99,7 +99,7 @@ def raw_physics_rate(skill: str, sim_seconds: float = 60.0, own_scene: bool = Tr
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--episodes", type=int, default=60)
+    parser.add_argument("--episodes", type=int, default=200, help="per skill and worker count")
     parser.add_argument("--skills", default="goto_pose,dribble_ball,approach_ball,reach")
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="the 'all cores' worker count")
     args = parser.parse_args()
@@ -111,11 +111,12 @@ def main() -> None:
           f"{'raw s/s':>9}{'skill/raw':>10}{'x1 worker':>10}")
     earlier = {}
     for skill in skills:
-        raw = raw_physics_rate(skill)
-        one_worker = None
+        raw_before = raw_physics_rate(skill)
+        one = measure(skill, args.episodes, 1)
+        raw = 0.5 * (raw_before + raw_physics_rate(skill))  # around the 1-worker run: the load may change
+        one_worker = one[2]
         for workers in sorted({1, args.workers}):
-            simulated, wall, rate = measure(skill, args.episodes, workers)
-            one_worker = one_worker or rate
+            simulated, wall, rate = one if workers == 1 else measure(skill, args.episodes, workers)
             print(f"{skill:<15}{workers:>8}{args.episodes:>9}{simulated:>9.0f}{wall:>8.1f}{rate:>9.0f}{rate / workers:>9.0f}"
                   f"{raw:>9.0f}{rate / workers / raw:>10.2f}{rate / one_worker:>10.2f}")
         if skill in OWN_SCENE:
