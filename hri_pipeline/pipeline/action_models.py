@@ -21,7 +21,8 @@ from hri_pipeline.models import rules_text
 from hri_pipeline.pipeline import plots
 from hri_pipeline.pipeline.code_fingerprint import fingerprints, target_modules
 from hri_pipeline.pipeline.active_collection import active_spec, collect_active
-from hri_pipeline.pipeline.collection import CollectionSpec, collect, content_key
+from hri_pipeline.pipeline.collection import collect
+from hri_pipeline.pipeline.episodes import CollectionSpec, content_key
 from hri_pipeline.pipeline.context import ActionSpec, RunContext
 from hri_pipeline.pipeline.errors import MissingModelError
 from hri_pipeline.pipeline.locks import model_lock

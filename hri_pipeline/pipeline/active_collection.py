@@ -41,16 +41,8 @@ from sklearn.base import clone
 
 from hri_pipeline.executors import Executor
 from hri_pipeline.pipeline.code_fingerprint import target_modules
-from hri_pipeline.pipeline.collection import (
-    ChunkStore,
-    CollectionSpec,
-    Row,
-    draw_contexts,
-    episode_entropy,
-    run_episodes,
-    stale,
-    write_chunks,
-)
+from hri_pipeline.pipeline.collection import ChunkStore, stale, write_chunks
+from hri_pipeline.pipeline.episodes import CollectionSpec, Row, draw_contexts, episode_entropy, run_episodes
 from hri_pipeline.pipeline.progress import Progress
 from hri_pipeline.pipeline.sampling import SPLITS
 from hri_pipeline.pipeline.settings import Interval, bounded

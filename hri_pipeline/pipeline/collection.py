@@ -21,17 +21,7 @@ from typing import Callable, Iterable, Mapping, Sequence
 import pandas as pd
 
 from hri_pipeline.executors import Executor
-from hri_pipeline.pipeline.episodes import (  # noqa: F401 (re-exported: the collection API)
-    CollectionSpec,
-    Row,
-    _indexed_chunk,
-    content_key,
-    draw_contexts,
-    draw_episode,
-    draw_episodes,
-    episode_entropy,
-    run_episodes,
-)
+from hri_pipeline.pipeline.episodes import CollectionSpec, Row, _indexed_chunk
 from hri_pipeline.pipeline.progress import Progress
 
 OUTCOME_COLUMNS = ("duration_s", "success", "failure", "energy_j")

@@ -8,7 +8,7 @@ from typing import Any, Mapping
 
 from hri_pipeline.executors import Executor
 from hri_pipeline.pipeline.active_collection import ActiveSettings
-from hri_pipeline.pipeline.collection import CollectionSpec
+from hri_pipeline.pipeline.episodes import CollectionSpec
 from hri_pipeline.pipeline.errors import ConfigError
 from hri_pipeline.tracking import Tracker
 

@@ -8,7 +8,7 @@ from hydra.utils import get_class, instantiate
 from omegaconf import DictConfig, OmegaConf
 
 from hri_pipeline.pipeline.active_collection import ActiveSettings
-from hri_pipeline.pipeline.collection import CollectionSpec
+from hri_pipeline.pipeline.episodes import CollectionSpec
 from hri_pipeline.pipeline.context import ActionSpec, CollectionSettings, RunContext
 from hri_pipeline.pipeline.errors import ConfigError
 from hri_pipeline.pipeline.sampling import parse_sampler

@@ -11,7 +11,7 @@ from hri_pipeline.models import rules_text
 from hri_pipeline.pipeline.action_models import (
     TrainedModel, duration_model_identity, find_model, is_active, obtain_dataset, registered_name, require_training_allowed,
 )
-from hri_pipeline.pipeline.collection import content_key
+from hri_pipeline.pipeline.episodes import content_key
 from hri_pipeline.pipeline.context import ActionSpec, RunContext
 from hri_pipeline.pipeline.locks import model_lock
 from hri_pipeline.pipeline.reuse import Identity

@@ -11,7 +11,7 @@ from hri_pipeline.optimization import OPTIMIZERS
 from hri_pipeline.pipeline.action_models import TrainedModel, ensure_duration_model
 from hri_pipeline.pipeline.energy_models import ensure_energy_model
 from hri_pipeline.pipeline.objective import weighted_predictors
-from hri_pipeline.pipeline.collection import draw_episodes
+from hri_pipeline.pipeline.episodes import draw_episodes
 from hri_pipeline.pipeline.context import RunContext
 from hri_pipeline.pipeline.errors import ConfigError
 from hri_pipeline.pipeline.failure_models import TrainedClassifier, ensure_failure_model

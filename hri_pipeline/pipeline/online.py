@@ -26,7 +26,7 @@ from hydra.utils import instantiate
 
 from hri_pipeline.models import rules_text
 from hri_pipeline.pipeline.action_models import DurationPredictor, TrainedModel, is_active, obtain_dataset
-from hri_pipeline.pipeline.collection import content_key
+from hri_pipeline.pipeline.episodes import content_key
 from hri_pipeline.pipeline.comparison import ModeComparison, compare_modes
 from hri_pipeline.pipeline.context import RunContext
 from hri_pipeline.pipeline.evaluation import ExecutionSetup, episode_jobs, outcomes_table, run_parallel

@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 from typing import Callable, Mapping, TypeVar
 
 from hri_pipeline.pipeline.code_fingerprint import changed_entries
-from hri_pipeline.pipeline.collection import content_key
+from hri_pipeline.pipeline.episodes import content_key
 
 REUSE_POLICIES = ("auto", "never", "any")
 

@@ -16,7 +16,8 @@ from hri_pipeline.pipeline.active_collection import (
     fit_committee,
     select_by_disagreement,
 )
-from hri_pipeline.pipeline.collection import ChunkStore, collect, draw_contexts
+from hri_pipeline.pipeline.collection import ChunkStore, collect
+from hri_pipeline.pipeline.episodes import draw_contexts
 from hri_pipeline.pipeline.errors import ConfigError
 from hri_pipeline.pipeline.runner import main
 from hri_pipeline.pipeline.settings import load

@@ -7,7 +7,8 @@ import pandas as pd
 import pytest
 
 from hri_pipeline.executors import LocalExecutor
-from hri_pipeline.pipeline.collection import ChunkStore, CollectionSpec, collect
+from hri_pipeline.pipeline.collection import ChunkStore, collect
+from hri_pipeline.pipeline.episodes import CollectionSpec
 
 SAMPLER = {
     "x": {"low": -2.0, "high": 2.0},

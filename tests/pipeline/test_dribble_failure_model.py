@@ -8,7 +8,8 @@ from hydra.utils import instantiate
 from omegaconf import OmegaConf
 
 from hri_pipeline.executors import LocalExecutor
-from hri_pipeline.pipeline.collection import CollectionSpec, collect
+from hri_pipeline.pipeline.collection import collect
+from hri_pipeline.pipeline.episodes import CollectionSpec
 from tests.conftest import compose_config
 
 

@@ -10,7 +10,8 @@ from hydra.utils import instantiate
 from omegaconf import OmegaConf
 
 from hri_pipeline.executors import LocalExecutor
-from hri_pipeline.pipeline.collection import CollectionSpec, collect
+from hri_pipeline.pipeline.collection import collect
+from hri_pipeline.pipeline.episodes import CollectionSpec
 from hri_pipeline.pipeline.comparison import compare_modes
 from hri_pipeline.pipeline.errors import ConfigError
 from hri_pipeline.pipeline.objective import WeightedCost, weighted_predictors

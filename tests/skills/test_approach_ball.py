@@ -129,7 +129,7 @@ def test_a_start_with_the_ball_inside_the_robot_is_no_valid_start(world):
 
 
 def test_random_starts_redraw_impossible_ones_from_the_same_seed(world):
-    from hri_pipeline.pipeline.collection import draw_episode
+    from hri_pipeline.pipeline.episodes import draw_episode
     from hri_pipeline.pipeline.sampling import parse_sampler
 
     sampler = {"x": {"low": -0.6, "high": 0.6}, "y": {"low": -0.6, "high": 0.6}, "phi": {"low": -3.0, "high": 3.0},
