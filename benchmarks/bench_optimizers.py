@@ -19,6 +19,7 @@ import argparse
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from sklearn.tree import DecisionTreeClassifier, DecisionTreeRegressor
@@ -51,6 +52,32 @@ def pose_features(start: np.ndarray, goal: np.ndarray) -> np.ndarray:
     )
 
 
+def leaves(tree: Any, X: np.ndarray) -> np.ndarray:
+    """The leaf of each row of ``X`` in a fitted scikit-learn tree, read as the pipeline's models
+    read their trees (``Tree.apply`` on float32 rows, without scikit-learn's per-call input
+    validation, which costs more than the lookup): the leaves ``predict`` finds."""
+    return tree.tree_.apply(np.ascontiguousarray(X, dtype=np.float32))
+
+
+@dataclass(frozen=True)
+class LeafValues:
+    """A fitted scikit-learn tree's ``predict`` as one leaf lookup and a gather of per-node
+    values (a regressor's mean, a classifier's winning class): equal to ``predict``."""
+
+    model: Any
+    values: np.ndarray
+
+    @classmethod
+    def of(cls, model: DecisionTreeRegressor | DecisionTreeClassifier) -> LeafValues:
+        value = model.tree_.value[:, 0, :]
+        if isinstance(model, DecisionTreeClassifier):
+            return cls(model, model.classes_.take(np.argmax(value, axis=1)))
+        return cls(model, value[:, 0].copy())
+
+    def predict(self, X: np.ndarray) -> np.ndarray:
+        return self.values[leaves(self.model, X)]
+
+
 class ModelTree:
     """A minimal M5-style model tree: tree partitions, a least-squares line per leaf."""
 
@@ -68,7 +95,7 @@ class ModelTree:
         return self
 
     def predict(self, X: np.ndarray) -> np.ndarray:
-        c = self.coef_[self.tree.apply(X)]
+        c = self.coef_[leaves(self.tree, X)]
         return np.einsum("ij,ij->i", c[:, :-1], X) + c[:, -1]
 
 
@@ -91,8 +118,8 @@ class ActionModels:
     """Learned duration models (goto: model tree; dribble: regression tree) and failure model."""
 
     goto: ModelTree
-    dribble: DecisionTreeRegressor
-    collision: DecisionTreeClassifier
+    dribble: LeafValues
+    collision: LeafValues
 
     @classmethod
     def train(cls, rng: np.random.Generator) -> ActionModels:
@@ -105,7 +132,17 @@ class ActionModels:
         fail = (P[:, 0] > -0.3) | (np.abs(P[:, 1]) > 1.2 * -P[:, 0])
         fail ^= rng.random(P.shape[0]) < 0.05
         collision = DecisionTreeClassifier(max_depth=6, min_samples_leaf=10, random_state=0).fit(P, fail)
-        return cls(goto, dribble, collision)
+        return cls(goto, LeafValues.of(dribble), LeafValues.of(collision))
+
+    def check(self, rng: np.random.Generator, n: int = 5000) -> None:
+        """Raise unless the leaf lookups predict exactly what scikit-learn's ``predict`` does."""
+        F, P = sample_features(n, rng, 1.0), rng.uniform(-3.0, 3.0, (n, 2))
+        goto = self.goto.coef_[self.goto.tree.apply(F)]
+        for fast, slow in ((self.goto.predict(F), np.einsum("ij,ij->i", goto[:, :-1], F) + goto[:, -1]),
+                           (self.dribble.predict(F), self.dribble.model.predict(F)),
+                           (self.collision.predict(P), self.collision.model.predict(P))):
+            if not np.array_equal(fast, slow):
+                raise AssertionError("a leaf lookup predicts other values than scikit-learn")
 
 
 @dataclass
@@ -149,9 +186,12 @@ def chain_12d(models: ActionModels, rng: np.random.Generator) -> Problem:
         poses = [np.tile(start, (n, 1)), X[:, 0:4]]
         poses += [np.column_stack([np.tile(p, (n, 1)), X[:, 4 + 2 * i : 6 + 2 * i]]) for i, p in enumerate((ball, w1, w2, w3))]
         poses.append(np.tile(goal_pose, (n, 1)))
-        cost = models.goto.predict(pose_features(poses[0], poses[1])) + models.goto.predict(pose_features(poses[1], poses[2]))
-        for a, b in zip(poses[2:-1], poses[3:]):
-            cost += models.dribble.predict(pose_features(a, b))
+        legs = pose_features(np.concatenate(poses[:-1]), np.concatenate(poses[1:])).reshape(6, n, -1)
+        goto = models.goto.predict(legs[:2].reshape(2 * n, -1)).reshape(2, n)  # each model once per call
+        dribble = models.dribble.predict(legs[2:].reshape(4 * n, -1)).reshape(4, n)
+        cost = goto[0] + goto[1]
+        for leg in dribble:
+            cost += leg
         d = X[:, :2] - ball
         c, s = np.cos(X[:, 4]), np.sin(X[:, 4])
         rel = np.column_stack([c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]])
@@ -225,6 +265,7 @@ def main() -> None:
     if unknown:
         parser.error(f"unknown optimizers {sorted(unknown)}; choose from {sorted(OPTIMIZERS)}")
     models = ActionModels.train(np.random.default_rng(12345))
+    models.check(np.random.default_rng(1))
     problems = {"soccer_2d": soccer_2d, "chain_12d": chain_12d}
     for pname in args.problems.split(","):
         optimizers = {k: OPTIMIZERS[k]() for k in names}

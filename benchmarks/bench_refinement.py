@@ -43,8 +43,8 @@ SMALL_MODELS = {  # n_train (and n_test) overrides: small but trained by the pip
                "robot.actions.goto_pose_near_ball.n_train=120", "robot.actions.goto_pose_near_ball.n_test=40",
                "robot.actions.approach_ball_from_subgoal.n_train=120", "robot.actions.approach_ball_from_subgoal.n_test=40",
                "robot.actions.approach_ball_guard.n_train=400", "robot.actions.approach_ball_guard.n_test=40"],
-    "kitchen": ["robot.actions.navigate.n_train=150", "robot.actions.pick_up.n_train=120", "robot.actions.pick_up.n_test=40",
-                "robot.actions.put_down.n_train=120", "robot.actions.put_down.n_test=40", "robot.actions.reach.n_train=60"],
+    "kitchen": ["robot.actions.navigate.n_train=150", "robot.actions.pick_up.n_train=120", "++robot.actions.pick_up.n_test=40",
+                "robot.actions.put_down.n_train=120", "++robot.actions.put_down.n_test=40", "robot.actions.reach.n_train=60"],
 }
 CHAINS = {"soccer": ("pioneer", "soccer_approach_dribble"), "kitchen": ("b21", "kitchen_two_cups")}
 
