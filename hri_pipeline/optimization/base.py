@@ -158,6 +158,9 @@ class EvaluationTracker:
         self.optimizer = optimizer
         self.invalid_penalty = float(invalid_penalty)
         self._free = np.flatnonzero(bounds.free)
+        self._all_free = self._free.size == bounds.dim
+        self._free_low = bounds.low[self._free]
+        self._free_width = bounds.width[self._free]
         self.n_evaluations = 0
         self.best_fun = INVALID
         self.best_x: np.ndarray | None = None
@@ -174,10 +177,13 @@ class EvaluationTracker:
         U = np.atleast_2d(np.asarray(U, dtype=float))
         if U.ndim != 2 or U.shape[1] != self.n_free:
             raise ValueError(f"{self.optimizer}: expected points of shape (n, {self.n_free}), got {U.shape}")
-        U = np.clip(U, 0.0, 1.0)
+        free = self._free_low + np.clip(U, 0.0, 1.0) * self._free_width
         b = self.bounds
-        X = np.repeat(b.low[None, :], U.shape[0], axis=0)
-        X[:, self._free] = b.low[self._free] + U * b.width[self._free]
+        if self._all_free:
+            X = free
+        else:
+            X = np.repeat(b.low[None, :], U.shape[0], axis=0)
+            X[:, self._free] = free
         return np.clip(X, b.low, b.high)
 
     def __call__(self, U: np.ndarray) -> np.ndarray:
@@ -191,20 +197,20 @@ class EvaluationTracker:
             raise ValueError(
                 f"{self.optimizer}: objective returned shape {f.shape} for {n} points, expected ({n},)"
             )
-        if np.isnan(f).any() or np.isneginf(f).any():
-            bad = X[np.flatnonzero(np.isnan(f) | np.isneginf(f))[0]]
+        if not (f > -np.inf).all():  # NaN or -inf somewhere
+            bad = X[np.flatnonzero(~(f > -np.inf))[0]]
             raise ValueError(
                 f"{self.optimizer}: objective returned NaN or -inf (a broken model?) at "
                 f"{dict(zip(self.bounds.names, bad.round(6).tolist()))}"
             )
         self.n_evaluations += n
-        valid = np.isfinite(f)
-        if valid.any():
-            self._worst_valid = max(self._worst_valid, float(f[valid].max()))
-            i = int(np.argmin(f))
-            if f[i] < self.best_fun:
-                self.best_fun = float(f[i])
-                self.best_x = X[i].copy()
+        i = int(np.argmin(f))
+        if f[i] < self.best_fun:  # never an INVALID point
+            self.best_fun = float(f[i])
+            self.best_x = X[i].copy()
+        if f[i] < INVALID:  # some point is valid
+            top = f.max()
+            self._worst_valid = max(self._worst_valid, float(top if top < INVALID else f[np.isfinite(f)].max()))
         return f
 
     def penalty(self) -> float:

@@ -76,16 +76,17 @@ class GeneticOptimizer(BaseOptimizer):
         sigma = self.mutation_scale
         stall = StallCounter(self.tol, self.patience)
         n_children = m - self.n_elite
+        offsets = (np.arange(k) * m)[:, None]  # island i's individuals at i * m .. in flat arrays
         generation = 0
         while generation < self.max_generations:
             generation += 1
-            elite = np.argsort(cost, axis=1, kind="stable")[:, : self.n_elite]
+            elite = np.argsort(cost, axis=1, kind="stable")[:, : self.n_elite] + offsets
             mothers = self._tournament(pop, cost, n_children, rng)
             fathers = self._tournament(pop, cost, n_children, rng)
             children = self._mutate(self._crossover(mothers, fathers, rng), sigma, rng)
             child_cost = evaluate(children.reshape(-1, d)).reshape(k, n_children)
-            pop = np.concatenate([np.take_along_axis(pop, elite[..., None], 1), children], axis=1)
-            cost = np.concatenate([np.take_along_axis(cost, elite, 1), child_cost], axis=1)
+            pop = np.concatenate([pop.reshape(-1, d)[elite], children], axis=1)
+            cost = np.concatenate([cost.ravel()[elite], child_cost], axis=1)
             if k > 1 and generation % self.migration_interval == 0:
                 self._migrate(pop, cost)
             sigma = max(self.min_mutation_scale, sigma * self.mutation_decay)
@@ -98,11 +99,10 @@ class GeneticOptimizer(BaseOptimizer):
     ) -> np.ndarray:
         """``n`` tournament winners per island (lowest cost among ``tournament_size``)."""
         k, m = cost.shape
-        entrants = rng.integers(m, size=(k, n, self.tournament_size))
-        islands = np.arange(k)[:, None]
-        best = np.argmin(cost[islands[..., None], entrants], axis=2)
-        winners = np.take_along_axis(entrants, best[..., None], 2)[..., 0]
-        return pop[islands, winners]
+        entrants = rng.integers(m, size=(k * n, self.tournament_size))
+        entrants += np.repeat(np.arange(0, k * m, m), n)[:, None]  # indices into the flat population
+        winners = entrants[np.arange(k * n), np.argmin(cost.ravel()[entrants], axis=1)]
+        return pop.reshape(k * m, -1)[winners].reshape(k, n, -1)
 
     def _crossover(self, a: np.ndarray, b: np.ndarray, rng: np.random.Generator) -> np.ndarray:
         """BLX-alpha: each gene uniform on the parents' interval widened by ``blend_alpha``."""
@@ -113,7 +113,7 @@ class GeneticOptimizer(BaseOptimizer):
     def _mutate(self, x: np.ndarray, sigma: float, rng: np.random.Generator) -> np.ndarray:
         """Gaussian steps of ``sigma`` (bound widths) on a ``mutation_rate`` share of genes."""
         mask = rng.random(x.shape) < self.mutation_rate
-        return np.clip(x + mask * rng.normal(0.0, sigma, size=x.shape), 0.0, 1.0)
+        return np.clip(x + mask * (sigma * rng.standard_normal(x.shape)), 0.0, 1.0)  # = rng.normal(0, sigma)
 
     @staticmethod
     def _migrate(pop: np.ndarray, cost: np.ndarray) -> None:
