@@ -77,12 +77,16 @@ class ChainObjective:
     """Steps whose failure models must accept the point although their durations are not
     summed (greedy mode still may not pick a stand pose from which the next step fails)."""
 
+    check_order: CheckOrder = field(init=False, repr=False, compare=False)
+    """Which check runs first (learned from this objective's calls; see ``CheckOrder``)."""
+
     def __post_init__(self) -> None:
         missing = sorted({self.plan.steps[k].skill for k in self.steps} - set(self.predictors))
         if missing:
             raise KeyError(f"no duration model for skills {missing} of the plan")
         if self.checks and len(self.checks) != len(self.plan.steps):
             raise ValueError(f"{len(self.checks)} failure checks for a plan of {len(self.plan.steps)} steps")
+        object.__setattr__(self, "check_order", CheckOrder())
 
     def step_columns(self, X: np.ndarray) -> list[dict[str, np.ndarray]]:
         per_step = self.plan.parameters_for_batch(np.atleast_2d(X))
@@ -95,19 +99,22 @@ class ChainObjective:
         """True where every checked step's failure model predicts success, and the expected
         seconds lost to failures (checks that price them, see ``Validity``). A check sees only
         the rows the checks before it accepted: a rejected row's risk is not summed (the
-        objective is INVALID there anyway)."""
+        objective is INVALID there anyway). Row-wise checks make the result independent of
+        the order in which they run, so ``check_order`` runs the cheap, selective ones first."""
         ok = np.ones(n, dtype=bool)
         checked = [k for k in sorted(set(self.steps) | set(self.constrained_steps)) if self.checks and self.checks[k] is not None]
         cost_of: dict[int, np.ndarray] = {}
-        for check, ks in _groups(checked, lambda k: self.checks[k], columns):
+        for check, ks in self.check_order.arrange(_groups(checked, lambda k: self.checks[k], columns)):
             rows = np.flatnonzero(ok)
             if not len(rows):
                 break
+            started = time.perf_counter()
             passed, cost_s = assessed(check, _stacked([_rows(columns[k], rows, n) for k in ks]))
             for k, part in zip(ks, cost_s.reshape(len(ks), len(rows))):
                 cost_of[k] = np.zeros(n)
                 cost_of[k][rows] = part
             ok[rows] = passed.reshape(len(ks), len(rows)).all(axis=0)
+            self.check_order.record(check, ks, len(rows), len(rows) - int(ok[rows].sum()), time.perf_counter() - started)
         risk_s = np.zeros(n)
         for k in checked:  # summed in step order, whatever the grouping
             if k in cost_of:
@@ -140,6 +147,33 @@ class ChainObjective:
         """Summed predicted durations plus the expected cost of failures."""
         durations, risk_s = self._evaluate(np.atleast_2d(X))
         return durations.sum(axis=1) + risk_s
+
+
+@dataclass
+class CheckOrder:
+    """The order in which an objective's check groups run: a point is INVALID as soon as one
+    check rejects it, so checks that reject many rows for little time go first (by seconds per
+    row over the share of rows rejected, as measured on the calls so far: the order that
+    minimises the expected time of independent tests). Groups not yet measured run first, in
+    their given order; ties keep it. Timing decides only which rows a later check is asked
+    about, never the result: that is the same in every order."""
+
+    seen: dict[tuple[int, tuple[int, ...]], list[float]] = field(default_factory=dict)
+    """Per group (check id, steps): rows asked about, rows rejected, seconds."""
+
+    def arrange(self, groups: list[tuple[Any, list[int]]]) -> list[tuple[Any, list[int]]]:
+        def rank(group: tuple[Any, list[int]]) -> float:
+            rows, rejected, seconds = self.seen.get((id(group[0]), tuple(group[1])), (0, 0, 0.0))
+            if not rows:
+                return -np.inf
+            return np.inf if not rejected else seconds / rejected
+        return sorted(groups, key=rank)
+
+    def record(self, check: Any, steps: Sequence[int], rows: int, rejected: int, seconds: float) -> None:
+        totals = self.seen.setdefault((id(check), tuple(steps)), [0, 0, 0.0])
+        totals[0] += rows
+        totals[1] += rejected
+        totals[2] += seconds
 
 
 def _groups(steps: Sequence[int], model_of: Callable[[int], Any], columns: Sequence[Mapping[str, np.ndarray]]) -> list[tuple[Any, list[int]]]:
