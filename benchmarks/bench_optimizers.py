@@ -1,7 +1,8 @@
 """Benchmark the subgoal-refinement optimizers side by side on model-tree objectives.
 
-Two problem families, each a sum of learned, piecewise-linear / piecewise-constant
-duration models (fitted here with scikit-learn trees on synthetic executions):
+Three problem families, each a sum of learned, piecewise-linear / piecewise-constant
+duration models fitted on synthetic executions, read as the pipeline reads its models (one
+leaf lookup per tree, no per-call input validation):
 
 * ``soccer_2d``: the paper's Fig. 9 chain, approachBall then dribbleBall; free are the
   angle and speed at the ball. Gap measured to a fine grid optimum.
@@ -9,19 +10,30 @@ duration models (fitted here with scikit-learn trees on synthetic executions):
   dribble waypoints (phi, v) -> goal; S is INVALID where a learned collision classifier
   predicts the approach from S fails (Section V). Gap measured to the best cost found by
   any optimizer, including large-budget reference runs.
+* ``kitchen``: ``scenarios/kitchen_two_cups.yaml``'s chain at its first step, the refined
+  mode's objective over all eight steps: (navigate, pick_up, navigate, put_down) x 2 with the
+  four stand poses free (x, y, phi each: 12 parameters) in the ranges of ``near``, built from
+  the pipeline's own parts: its ``ChainObjective``, the drives' ``PathFeatures`` through the
+  B21's path planner around the two tables, M5 model trees as duration models and
+  decision-tree ``SuccessPredictor`` checks of every step with the scenario's certainty (0.9),
+  margins (0.17 m, 0.17 m, 0.15 rad) and price (30 s); the GA with the scenario's ``tol``
+  (0.01). Only the executions are synthetic (see ``kitchen_family.py``). 10 instances (its
+  objective costs what the real one costs); gap to the best of all, including a large GA.
 
-Usage: ``python benchmarks/bench_optimizers.py [--optimizers genetic,cmaes] [--instances 30]``
+Usage: ``python benchmarks/bench_optimizers.py [--optimizers genetic,cmaes] [--instances 30]
+[--problems soccer_2d,chain_12d,kitchen]``
 """
 
 from __future__ import annotations
 
 import argparse
 import time
-from collections.abc import Callable
-from dataclasses import dataclass
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
+from kitchen_family import KitchenModels, belief, kitchen_objective, kitchen_plan
 from sklearn.tree import DecisionTreeClassifier, DecisionTreeRegressor
 
 from hri_pipeline.optimization import (
@@ -209,6 +221,43 @@ def reference_optimizers() -> list[BaseOptimizer]:
     ]
 
 
+GRID = GridOptimizer(points_per_dim=401, max_points=200_000)  # the soccer_2d reference (draws nothing from its rng)
+
+
+@dataclass(frozen=True)
+class Family:
+    """A problem family: how to draw an instance, how many, the optimizers' settings for it (as a
+    scenario's ``optimizer_settings``) and the runs that define its reference."""
+
+    make: Callable[[np.random.Generator], Problem]
+    instances: int = 30
+    settings: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
+    reference: Callable[[], list[BaseOptimizer]] = reference_optimizers
+    reference_kind: str = "best of all incl. large-budget GA/DE/CMA-ES"
+
+
+def families(instances: int | None) -> dict[str, Family]:
+    """The benchmark's families (``instances``: all of them that many, else each its default)."""
+    models = ActionModels.train(np.random.default_rng(12345))
+    models.check(np.random.default_rng(1))
+    kitchen_models: list[KitchenModels] = []  # trained on first use (a few seconds)
+
+    def kitchen(rng: np.random.Generator) -> Problem:
+        if not kitchen_models:
+            kitchen_models.append(KitchenModels.train(np.random.default_rng(12345)))
+        objective, bounds = kitchen_objective(kitchen_models[0], kitchen_plan(belief(rng)))
+        return Problem("kitchen", objective, bounds)
+
+    out = {
+        "soccer_2d": Family(lambda rng: soccer_2d(models, rng), reference=lambda: [GRID], reference_kind="grid 401^2"),
+        "chain_12d": Family(lambda rng: chain_12d(models, rng)),
+        "kitchen": Family(kitchen, instances=10, settings={"genetic": {"tol": 0.01}},  # = scenarios/kitchen_two_cups.yaml
+                          reference=lambda: [GeneticOptimizer(population_size=300, max_generations=250, patience=60, tol=0.001)],
+                          reference_kind="best of all incl. a large-budget GA"),
+    }
+    return {k: replace(f, instances=instances or f.instances) for k, f in out.items()}
+
+
 def summarize(name: str, times: list[float], gaps: list[float], evals: list[int], valid: list[bool]) -> str:
     t = np.array(times) * 1e3
     g = np.array(gaps)
@@ -218,17 +267,15 @@ def summarize(name: str, times: list[float], gaps: list[float], evals: list[int]
     )
 
 
-def run(problem_fn: Callable, optimizers: dict[str, BaseOptimizer], n_instances: int, seed: int, models: ActionModels) -> None:
+def run(name: str, family: Family, optimizers: dict[str, BaseOptimizer], seed: int) -> None:
     rng = np.random.default_rng(seed)
-    times = {k: [] for k in optimizers}
-    gaps = {k: [] for k in optimizers}
-    evals = {k: [] for k in optimizers}
-    valid = {k: [] for k in optimizers}
+    times: dict[str, list[float]] = {k: [] for k in optimizers}
+    gaps: dict[str, list[float]] = {k: [] for k in optimizers}
+    evals: dict[str, list[int]] = {k: [] for k in optimizers}
+    valid: dict[str, list[bool]] = {k: [] for k in optimizers}
     ref_times: list[float] = []
-    name = ""
-    for i in range(n_instances):
-        p = problem_fn(models, rng)
-        name = p.name
+    for i in range(family.instances):
+        p = family.make(rng)
         found = {}
         for k, opt in optimizers.items():
             r = opt.minimize(p.objective, p.bounds, np.random.default_rng([seed, i]))
@@ -237,16 +284,12 @@ def run(problem_fn: Callable, optimizers: dict[str, BaseOptimizer], n_instances:
             evals[k].append(r.n_evaluations)
             valid[k].append(r.valid)
         t0 = time.perf_counter()
-        if p.bounds.dim <= 2:
-            ref = GridOptimizer(points_per_dim=401, max_points=200_000).minimize(p.objective, p.bounds, rng).fun
-        else:
-            ref = min(o.minimize(p.objective, p.bounds, np.random.default_rng([seed, i, 1])).fun for o in reference_optimizers())
+        ref = min(o.minimize(p.objective, p.bounds, np.random.default_rng([seed, i, 1])).fun for o in family.reference())
         ref_times.append(time.perf_counter() - t0)
         ref = min(ref, *found.values())
         for k in optimizers:
             gaps[k].append(100.0 * (found[k] - ref) / abs(ref) if np.isfinite(found[k]) else np.inf)
-    ref_kind = "grid 401^2" if p.bounds.dim <= 2 else "best of all incl. large-budget GA/DE/CMA-ES"
-    print(f"\n{name}: {n_instances} instances, gap to {ref_kind} (reference took {np.median(ref_times):.2f} s/instance)")
+    print(f"\n{name}: {family.instances} instances, gap to {family.reference_kind} (reference took {np.median(ref_times):.2f} s/instance)")
     print(f"  {'optimizer':<24}{'med ms':>9}{'p95 ms':>9}{'evals':>9}{'gap med%':>10}{'gap p95%':>10}{'gap max%':>10}{'<=1%':>9}{'valid':>7}")
     for k in optimizers:
         print(summarize(k, times[k], gaps[k], evals[k], valid[k]))
@@ -256,27 +299,25 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--optimizers", default="genetic,differential_evolution,cmaes,random_search",
                         help=f"comma-separated, from {','.join(OPTIMIZERS)}")
-    parser.add_argument("--instances", type=int, default=30)
-    parser.add_argument("--problems", default="soccer_2d,chain_12d")
+    parser.add_argument("--instances", type=int, default=None, help="per family (default: 30; kitchen 10)")
+    parser.add_argument("--problems", default="soccer_2d,chain_12d,kitchen")
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
     names = [s.strip() for s in args.optimizers.split(",") if s.strip()]
     unknown = set(names) - set(OPTIMIZERS)
     if unknown:
         parser.error(f"unknown optimizers {sorted(unknown)}; choose from {sorted(OPTIMIZERS)}")
-    models = ActionModels.train(np.random.default_rng(12345))
-    models.check(np.random.default_rng(1))
-    problems = {"soccer_2d": soccer_2d, "chain_12d": chain_12d}
+    all_families = families(args.instances)
     for pname in args.problems.split(","):
-        optimizers = {k: OPTIMIZERS[k]() for k in names}
-        if pname == "chain_12d":
+        family = all_families[pname]
+        optimizers = {k: OPTIMIZERS[k](**family.settings.get(k, {})) for k in names}
+        if pname != "soccer_2d":
             optimizers.pop("grid", None)  # 21^12 points: refused by design
         # Warm-up: lazy imports (scipy.optimize, cma) must not count as optimisation time.
-        warm = problems[pname](models, np.random.default_rng(999))
+        warm = family.make(np.random.default_rng(999))
         for opt in optimizers.values():
             opt.minimize(warm.objective, warm.bounds, np.random.default_rng(0))
-        run(problems[pname], optimizers, args.instances, args.seed, models)
-
+        run(pname, family, optimizers, args.seed)
 
 if __name__ == "__main__":
     main()
