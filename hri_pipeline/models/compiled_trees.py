@@ -19,6 +19,9 @@ from sklearn.ensemble import ExtraTreesClassifier, RandomForestClassifier
 from sklearn.tree import DecisionTreeClassifier
 from sklearn.utils import check_array
 
+_PRUNE_EVERY = 10
+"""With ``at_least``: trees looked up between two checks of which rows can still reach it."""
+
 
 @dataclass(frozen=True, eq=False)
 class CompiledTrees:
@@ -56,16 +59,35 @@ class CompiledTrees:
             laplace.append((share * n + 1.0) / (n + 2.0))
         return cls(tuple(e.tree_ for e in estimators), tuple(shares), tuple(laplace))
 
-    def shares(self, X: np.ndarray, laplace: bool = False) -> np.ndarray:
+    def shares(self, X: np.ndarray, laplace: bool = False, at_least: float | None = None) -> np.ndarray:
         """The class's probability per row of ``X`` (as ``predict_proba``; with ``laplace``
         each tree's Laplace-corrected leaf share instead). Infinity raises and NaN is routed
-        as scikit-learn does."""
+        as scikit-learn does.
+
+        With ``at_least``, a row stops being looked up once the trees left cannot lift its
+        mean to ``at_least`` any more: its value is then an upper bound below ``at_least``
+        (so ``shares >= at_least`` is the same verdict); the other rows' values are exact,
+        summed over the same trees in the same order."""
         X = np.asarray(X)
         if not np.isfinite(X).all():
             check_array(X, ensure_all_finite="allow-nan")
         X32 = np.ascontiguousarray(X, dtype=np.float32)  # the trees split float32 inputs
         per_node = self.laplace_share if laplace else self.share
         out = np.zeros(len(X32))
-        for tree, share in zip(self.trees, per_node):
-            out += share[tree.apply(X32)]
+        if at_least is None or len(self.trees) <= _PRUNE_EVERY:
+            for tree, share in zip(self.trees, per_node):
+                out += share[tree.apply(X32)]
+            return out / len(self.trees)
+        rest = np.cumsum([s.max() for s in per_node][::-1])[::-1]  # the most the trees from i on can add
+        need = at_least * len(self.trees) - 1e-9  # a sum below this misses at_least (with room for rounding)
+        live = np.arange(len(X32))
+        for i, (tree, share) in enumerate(zip(self.trees, per_node)):
+            if i and i % _PRUNE_EVERY == 0:
+                hopeful = out[live] + rest[i] >= need
+                out[live[~hopeful]] += rest[i]  # an upper bound, below at_least
+                live = live[hopeful]
+                X32 = X32[hopeful]
+                if not len(live):
+                    break
+            out[live] += share[tree.apply(X32)]
         return out / len(self.trees)
