@@ -249,3 +249,31 @@ def test_refinement_with_a_forest_check_chooses_the_point_it_chose_before_the_ho
                          checks=(None, check, None, check))
     assert choice.values.tolist() == [-0.34338309213698803, -2.2036570346273265e-08, 2.036720824416327]
     assert choice.result.fun == 4.923363438757116 and choice.result.n_evaluations == 9752
+
+
+class _Rows:
+    """A priced check that records how many rows it was asked about."""
+
+    def __init__(self, key, limit):
+        self.key, self.limit, self.rows = key, limit, []
+
+    def assess(self, c):
+        self.rows.append(len(c[self.key]))
+        return c[self.key] < self.limit, 0.01 * np.abs(c[self.key])
+
+
+def test_a_check_that_rejects_rows_runs_before_one_that_rejects_none_and_the_costs_stay_the_same():
+    """After the first call (the given order) the rejecting check runs first, and the other is
+    asked only about the rows it accepted; the costs are those of the given order, bit for bit."""
+    plan = _three_legs()
+    keeps_all, rejects = _Rows("a_g", 10.0), _Rows("a", 1.0)  # steps 0, 2 and steps 1, 3
+    predictors = {"first": lambda c: 1.0 + np.abs(c["a_g"]), "second": lambda c: 2.0 + c["a"]}
+    checks = (keeps_all, rejects, keeps_all, rejects)
+    objective = ChainObjective(plan, predictors, (0, 1, 2, 3), checks=checks)
+    X = np.random.default_rng(2).uniform(-3, 3, (40, 3))
+    first, second = objective(X), objective(X)
+    accepted = int(((X[:, 0] < 1.0) & (X[:, 2] < 1.0)).sum())  # steps 1 and 3 read p1.a and p3.a
+    assert keeps_all.rows == [80, 2 * accepted] and rejects.rows == [80, 80]
+    np.testing.assert_array_equal(second, first)
+    np.testing.assert_array_equal(ChainObjective(plan, predictors, (0, 1, 2, 3), checks=checks)(X), first)
+    assert np.isinf(first).any() and np.isfinite(first).any()
