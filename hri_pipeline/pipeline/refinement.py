@@ -152,9 +152,9 @@ class ChainObjective:
 @dataclass
 class CheckOrder:
     """The order in which an objective's check groups run: a point is INVALID as soon as one
-    check rejects it, so checks that reject many rows for little time go first (by seconds per
-    row over the share of rows rejected, as measured on the calls so far: the order that
-    minimises the expected time of independent tests). Groups not yet measured run first, in
+    check rejects it, so checks that reject many rows for little time go first (by seconds spent
+    per row rejected on the calls so far: the order that minimises the expected time of
+    independent tests). Groups not yet measured run first, in
     their given order; ties keep it. Timing decides only which rows a later check is asked
     about, never the result: that is the same in every order."""
 
