@@ -12,6 +12,7 @@ the same order, as ``predict_proba``: the probabilities are identical, not merel
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -59,6 +60,11 @@ class CompiledTrees:
             laplace.append((share * n + 1.0) / (n + 2.0))
         return cls(tuple(e.tree_ for e in estimators), tuple(shares), tuple(laplace))
 
+    @cached_property
+    def _most(self) -> tuple[np.ndarray, np.ndarray]:
+        """Per tree ``i`` (plain, Laplace): the most the trees from ``i`` on can add to a sum."""
+        return tuple(np.cumsum([s.max() for s in per_node][::-1])[::-1] for per_node in (self.share, self.laplace_share))
+
     def shares(self, X: np.ndarray, laplace: bool = False, at_least: float | None = None) -> np.ndarray:
         """The class's probability per row of ``X`` (as ``predict_proba``; with ``laplace``
         each tree's Laplace-corrected leaf share instead). Infinity raises and NaN is routed
@@ -78,7 +84,7 @@ class CompiledTrees:
             for tree, share in zip(self.trees, per_node):
                 out += share[tree.apply(X32)]
             return out / len(self.trees)
-        rest = np.cumsum([s.max() for s in per_node][::-1])[::-1]  # the most the trees from i on can add
+        rest = self._most[int(laplace)]
         need = at_least * len(self.trees) - 1e-9  # a sum below this misses at_least (with room for rounding)
         live = np.arange(len(X32))
         for i, (tree, share) in enumerate(zip(self.trees, per_node)):
