@@ -12,16 +12,12 @@ the same order, as ``predict_proba``: the probabilities are identical, not merel
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
 from typing import Any
 
 import numpy as np
 from sklearn.ensemble import ExtraTreesClassifier, RandomForestClassifier
 from sklearn.tree import DecisionTreeClassifier
 from sklearn.utils import check_array
-
-_PRUNE_EVERY = 10
-"""With ``at_least``: trees looked up between two checks of which rows can still reach it."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -60,40 +56,16 @@ class CompiledTrees:
             laplace.append((share * n + 1.0) / (n + 2.0))
         return cls(tuple(e.tree_ for e in estimators), tuple(shares), tuple(laplace))
 
-    @cached_property
-    def _most(self) -> tuple[np.ndarray, np.ndarray]:
-        """Per tree ``i`` (plain, Laplace): the most the trees from ``i`` on can add to a sum."""
-        return tuple(np.cumsum([s.max() for s in per_node][::-1])[::-1] for per_node in (self.share, self.laplace_share))
-
-    def shares(self, X: np.ndarray, laplace: bool = False, at_least: float | None = None) -> np.ndarray:
+    def shares(self, X: np.ndarray, laplace: bool = False) -> np.ndarray:
         """The class's probability per row of ``X`` (as ``predict_proba``; with ``laplace``
         each tree's Laplace-corrected leaf share instead). Infinity raises and NaN is routed
-        as scikit-learn does.
-
-        With ``at_least``, a row stops being looked up once the trees left cannot lift its
-        mean to ``at_least`` any more: its value is then an upper bound below ``at_least``
-        (so ``shares >= at_least`` is the same verdict); the other rows' values are exact,
-        summed over the same trees in the same order."""
+        as scikit-learn does."""
         X = np.asarray(X)
         if not np.isfinite(X).all():
             check_array(X, ensure_all_finite="allow-nan")
         X32 = np.ascontiguousarray(X, dtype=np.float32)  # the trees split float32 inputs
         per_node = self.laplace_share if laplace else self.share
         out = np.zeros(len(X32))
-        if at_least is None or len(self.trees) <= _PRUNE_EVERY:
-            for tree, share in zip(self.trees, per_node):
-                out += share[tree.apply(X32)]
-            return out / len(self.trees)
-        rest = self._most[int(laplace)]
-        need = at_least * len(self.trees) - 1e-9  # a sum below this misses at_least (with room for rounding)
-        live = np.arange(len(X32))
-        for i, (tree, share) in enumerate(zip(self.trees, per_node)):
-            if i and i % _PRUNE_EVERY == 0:
-                hopeful = out[live] + rest[i] >= need
-                out[live[~hopeful]] += rest[i]  # an upper bound, below at_least
-                live = live[hopeful]
-                X32 = X32[hopeful]
-                if not len(live):
-                    break
-            out[live] += share[tree.apply(X32)]
+        for tree, share in zip(self.trees, per_node):
+            out += share[tree.apply(X32)]
         return out / len(self.trees)

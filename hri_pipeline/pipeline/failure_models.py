@@ -90,18 +90,10 @@ class SuccessPredictor:
         if self.laplace and trees is None:
             raise TypeError(f"laplace success estimates need a decision tree or forest, not {type(self.model).__name__}")
         if trees is not None:  # the optimiser's hot path: the leaves read directly, as predict_proba would
-            return trees.shares(X, self.laplace, at_least=self._at_least)
+            return trees.shares(X, self.laplace)
         if not hasattr(self.model, "predict_proba") or (self.min_probability <= 0.5 and not self.failure_cost_s):
             return np.asarray(self.model.predict(X)).astype(float)
         return self.model.predict_proba(X)[:, classes.index(True)]
-
-    @property
-    def _at_least(self) -> float | None:
-        """The share a verdict needs (``share >= min_probability``), so that the trees may stop
-        looking up rows that cannot pass; None where the verdict is ``share > 0.5``. A row that
-        fails is then priced from a bound on its share: no objective uses that price (the point
-        is INVALID)."""
-        return None if self.min_probability <= 0.5 and not self.laplace else self.min_probability
 
     @cached_property
     def _compiled(self) -> CompiledTrees | None:

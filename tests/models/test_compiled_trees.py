@@ -49,22 +49,6 @@ def test_laplace_shares_correct_each_trees_leaf(kind):
     np.testing.assert_array_equal(CompiledTrees.of(model, True).shares(rows, laplace=True), expected / len(trees))
 
 
-@pytest.mark.parametrize("laplace", [False, True])
-@pytest.mark.parametrize("at_least", [0.5, 0.7, 0.85])
-def test_a_threshold_stops_looking_up_rows_that_cannot_reach_it_and_keeps_every_verdict(at_least, laplace):
-    X, y = noisy_border(600, 6)
-    model = ExtraTreesClassifier(n_estimators=45, min_samples_leaf=2, random_state=0).fit(X, y)
-    rows, _ = noisy_border(3000, 7)
-    compiled = CompiledTrees.of(model, True)
-    exact = compiled.shares(rows, laplace)
-    pruned = compiled.shares(rows, laplace, at_least=at_least)
-    np.testing.assert_array_equal(pruned >= at_least, exact >= at_least)
-    passing = exact >= at_least
-    np.testing.assert_array_equal(pruned[passing], exact[passing])  # bit for bit where the verdict passes
-    assert np.all(pruned[~passing] >= exact[~passing])  # elsewhere an upper bound
-    assert 0.02 < passing.mean() < 0.98
-
-
 def test_missing_values_are_routed_and_infinity_raises_as_in_scikit_learn():
     X, y = noisy_border(400, 4)
     X[::7, 1] = np.nan  # trained with missing values: scikit-learn learns where they go
