@@ -11,8 +11,8 @@ What it keeps of the pipeline (so that its objective costs what the real one cos
   ``PathPlanner`` for the drives, ``TargetInBaseFrame`` for the arm), its M5 model tree
   (``conf/learner/model_tree.yaml``) as duration models and its ``SuccessPredictor`` over
   decision trees (``conf/classifier/decision_tree.yaml``) as each skill's failure check, as the
-  scenario sets them: at least 0.9 sure, also with the stand pose moved by the margins
-  (0.17 m, 0.17 m, 0.15 rad), and each step's risk priced at 30 s;
+  scenario sets them (read from the composed config: at least 0.9 sure, also with the stand
+  pose moved by the margins, 0.17 m, 0.17 m, 0.15 rad, and each step's risk priced at 30 s);
 * the training sets' sizes and sampling ranges (``conf/action/{navigate,pick_up}.yaml``).
 
 What it replaces: the executions. Durations and failures are synthetic functions of the same
@@ -23,26 +23,35 @@ bearing; an arm fails out of reach or turned away, a drive where no path exists)
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
-from sklearn.tree import DecisionTreeClassifier
+from hydra import compose, initialize_config_dir
+from hydra.utils import instantiate
+from omegaconf import OmegaConf
 
 from hri_pipeline.features import PathFeatures, TargetInBaseFrame
-from hri_pipeline.models import M5ModelTree
-from hri_pipeline.navigation import PathPlanner
 from hri_pipeline.optimization import Bounds
 from hri_pipeline.pipeline.action_models import DurationPredictor
 from hri_pipeline.pipeline.failure_models import SuccessPredictor
 from hri_pipeline.pipeline.refinement import ChainObjective
 from hri_pipeline.planning import FreeParameter, InstantiatedPlan, InstantiatedStep, StepParameter
 
-PLANNER = PathPlanner(table_size_m=(1.5, 1.0), clearance_m=0.3, corner_margin_m=0.45, approach_m=(0.6, 0.3, 0.0),
-                      body_radius_m=0.09, room_length_m=8.0, room_width_m=6.0, wall_clearance_m=0.3)  # conf/robot/b21.yaml
+def _config():
+    """The pipeline's own configuration of this scenario (robot, learner, classifier, checks)."""
+    with initialize_config_dir(config_dir=str(Path(__file__).resolve().parents[1] / "conf"), version_base="1.3"):
+        return compose("config", ["robot=b21", "scenario=kitchen_two_cups", "seed=0"])
+
+
+_CFG = _config()
+PLANNER = instantiate(_CFG.robot.navigation, _convert_="all")
+LEARNER = OmegaConf.to_container(_CFG.learner, resolve=True)
+CLASSIFIER = OmegaConf.to_container(_CFG.classifier, resolve=True)
+_ARM_CHECK = _CFG.scenario.checks.pick_up
+CHECK = {"min_probability": float(_ARM_CHECK.min_success_probability), "margins": dict(_ARM_CHECK.margins),
+         "failure_cost_s": float(_ARM_CHECK.failure_cost_s)}
 TABLES = ("table_a_x", "table_a_y", "table_b_x", "table_b_y")
 STAND = {"x": (-0.8, 0.8), "y": (-1.1, -0.6), "phi": (0.5 * np.pi - 1.0, 0.5 * np.pi + 1.0)}  # `near`, table frame
-CHECK = {"min_probability": 0.9, "margins": {"x": 0.17, "y": 0.17, "phi": 0.15}, "failure_cost_s": 30.0}
-LEARNER = {"split_criterion": "best_linear", "min_samples_split": 8, "min_samples_leaf": 4, "min_sd_fraction": 0.05,
-           "smoothing_k": 15.0, "outside_leaf_box": "pessimistic", "box_margin": 0.05}
 
 
 def columns(rng: np.random.Generator, n: int, skill: str) -> dict[str, np.ndarray]:
@@ -92,8 +101,8 @@ class KitchenModels:
                                          ("pick_up", 750, TargetInBaseFrame()), ("put_down", 750, TargetInBaseFrame())):
             F = features.transform(columns(rng, n_train, skill))
             t, ok = outcomes(F, rng, skill)
-            durations[skill] = DurationPredictor(M5ModelTree(**LEARNER).fit(F[ok], t[ok]), features)
-            tree = DecisionTreeClassifier(min_samples_leaf=5, max_depth=8, random_state=0).fit(F, ok)
+            durations[skill] = DurationPredictor(instantiate(LEARNER).fit(F[ok], t[ok]), features)
+            tree = instantiate(CLASSIFIER).fit(F, ok)
             checks[skill] = SuccessPredictor(tree, features, **CHECK)
         return cls(durations, checks)
 
