@@ -90,6 +90,17 @@ def test_b21_reach_model_trains_end_to_end(tmp_path, tracking_overrides, capsys)
     assert row.split()[1:3] == ["reach", "12"]
 
 
+SMALL_ASSERTION_MODELS = [
+    "robot.actions.approach_ball.n_train=60",
+    "robot.actions.approach_ball.n_test=20",
+    "robot.actions.goto_pose_near_ball.n_train=40",
+    "robot.actions.goto_pose_near_ball.n_test=20",
+    "robot.actions.approach_ball_from_subgoal.n_train=40",
+    "robot.actions.approach_ball_from_subgoal.n_test=20",
+]
+"""Small training sets of the failure models subgoal assertion uses in the soccer scenarios."""
+
+
 def test_ball_approach_with_assertion_runs_end_to_end(tmp_path, tracking_overrides, capsys):
     """Both failure models and goto_pose's duration model train small; asserted approaches
     run a goto_pose_near_ball leg to the refined subgoal first."""
@@ -97,12 +108,7 @@ def test_ball_approach_with_assertion_runs_end_to_end(tmp_path, tracking_overrid
         "robot=pioneer",
         "scenario=soccer_ball_approach",
         "scenario.episodes=8",
-        "robot.actions.approach_ball.n_train=60",
-        "robot.actions.approach_ball.n_test=20",
-        "robot.actions.goto_pose_near_ball.n_train=40",
-        "robot.actions.goto_pose_near_ball.n_test=20",
-        "robot.actions.approach_ball_from_subgoal.n_train=40",
-        "robot.actions.approach_ball_from_subgoal.n_test=20",
+        *SMALL_ASSERTION_MODELS,
         "robot.actions.goto_pose.n_train=30",
         "collection.chunk_size=20",
         "workers=1",
@@ -136,12 +142,7 @@ def test_soccer_refinement_runs_end_to_end(tmp_path, tracking_overrides, capsys)
         "scenario.figures.trajectories=1",
         "robot.actions.goto_pose.n_train=30",
         "robot.actions.dribble_ball.n_train=30",
-        "robot.actions.approach_ball.n_train=60",
-        "robot.actions.approach_ball.n_test=20",
-        "robot.actions.goto_pose_near_ball.n_train=40",
-        "robot.actions.goto_pose_near_ball.n_test=20",
-        "robot.actions.approach_ball_from_subgoal.n_train=40",
-        "robot.actions.approach_ball_from_subgoal.n_test=20",
+        *SMALL_ASSERTION_MODELS,
         "robot.actions.approach_ball_guard.n_train=60",
         "robot.actions.approach_ball_guard.n_test=20",
         "collection.chunk_size=20",

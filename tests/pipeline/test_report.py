@@ -14,7 +14,7 @@ from scipy import stats
 from hri_pipeline.pipeline.errors import ConfigError
 from hri_pipeline.pipeline.report.evaluations import EvaluationRun, inherited
 from hri_pipeline.pipeline.report.markdown import (
-    BEGIN, END, TABLE_HEADER, readme_table_header, splice_readme, table_markdown,
+    BEGIN, END, TABLE_HEADER, readme_table, splice_readme, table_markdown,
 )
 from hri_pipeline.pipeline.report.table import report_rows, row_figures
 from hri_pipeline.pipeline.scenario_settings import ReportRow, load_scenario
@@ -82,10 +82,28 @@ def test_splicing_replaces_only_the_report_section(tmp_path):
     splice_readme(readme, table_markdown(report_rows([row()], {"ev": runs([1.0, 2.0])})), (0, 1))
     text = readme.read_text()
     assert text.startswith("intro\n") and text.endswith(f"{END}\nafter\n") and "old table" not in text
-    assert readme_table_header(readme) == TABLE_HEADER
+    assert readme_table(readme)[0] == TABLE_HEADER and readme_table(readme)[1][:2] == ("III", "r")
     readme.write_text("no markers")
     with pytest.raises(ConfigError, match="needs one"):
         splice_readme(readme, "t", (0,))
+
+
+def test_the_readme_results_are_the_paper_report_table():
+    """README.md's report section holds what ``scenario=paper_report scenario.report.readme=README.md``
+    writes: the report's header and one line per row of ``scenarios/paper_report.yaml``, in
+    order, each with every cell (so a changed report must be regenerated into the README)."""
+    from pathlib import Path
+
+    from omegaconf import OmegaConf
+
+    from tests.conftest import compose_config
+
+    table = readme_table(Path(__file__).resolve().parents[2] / "README.md")
+    s = load_scenario(OmegaConf.to_container(compose_config(["scenario=paper_report"]).scenario, resolve=True))
+    assert table[0] == TABLE_HEADER
+    assert [line[:2] for line in table[1:]] == [(r.table, r.label) for r in s.rows]
+    assert all(len(line) == len(TABLE_HEADER) for line in table[1:])
+    assert all(line[2] and line[3] for line in table[1:])  # every row has its figures
 
 
 def test_evaluations_inherit_where_results_go_but_not_what_the_report_chooses():
@@ -130,6 +148,8 @@ def test_a_report_runs_its_evaluations_once_and_reuses_them_the_second_time(tmp_
     assert first.stdout.count(": ran run ") == 2 and ": reused run " not in first.stdout
     report = (tmp_path / "out" / "report.md").read_text()
     assert "| I | reach MAE |" in report and "| 40 / 40 |" in report
+    runs_section = report.split("## Runs")[1]
+    assert runs_section.count(" | run now | ") == 2 and runs_section.count(" min |") == 2  # each run's wall time
     assert (tmp_path / "out" / "figures" / "fig_5.png").stat().st_size > 1000
     second = subprocess.run(command, capture_output=True, text=True, env=subprocess_env(), cwd=tmp_path, timeout=900)
     assert second.returncode == 0, second.stderr[-3000:]

@@ -43,6 +43,8 @@ class EvaluationRun:
     reused: bool
     metrics: Mapping[str, float]
     params: Mapping[str, str]
+    wall_s: float = float("nan")
+    """How long the run took (its MLflow start to end), whenever it ran."""
 
 
 def inherited(overrides: Sequence[str]) -> list[str]:
@@ -98,4 +100,5 @@ def obtain(tracker: Any, name: str, evaluation: ReportEvaluation, seed: int, inh
         if run is None:
             raise EvaluationFailed(f"the evaluation `python -m hri_pipeline {' '.join(overrides)}` finished without a "
                                    f"run of its configuration and code in {tracker.tracking_uri}")
-    return EvaluationRun(name, seed, run.info.run_id, reused, dict(run.data.metrics), dict(run.data.params))
+    wall_s = (run.info.end_time - run.info.start_time) / 1000.0 if run.info.end_time else float("nan")
+    return EvaluationRun(name, seed, run.info.run_id, reused, dict(run.data.metrics), dict(run.data.params), wall_s)

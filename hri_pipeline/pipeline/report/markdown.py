@@ -24,6 +24,10 @@ def _number(value: float, unit: str = "") -> str:
     return f"{value:.{digits}f}{unit}"
 
 
+def _minutes(seconds: float) -> str:
+    return "n/a" if math.isnan(seconds) else f"{seconds / 60.0:.1f} min"
+
+
 def _p(value: float) -> str:
     return f"{value:.2g}" if value >= 1e-3 else f"{value:.1e}"
 
@@ -52,8 +56,9 @@ def table_markdown(rows: Sequence[RowFigures]) -> str:
 def report_markdown(rows: Sequence[RowFigures], runs: Mapping[str, Sequence[EvaluationRun]], seeds: Sequence[int],
                     code_key: str, figures: Mapping[str, str]) -> str:
     """The whole report: the table, the runs behind it and the figures (label -> file name)."""
-    run_lines = [f"| {name} | {r.seed} | `{r.run_id}` | {'reused' if r.reused else 'run now'} |"
+    run_lines = [f"| {name} | {r.seed} | `{r.run_id}` | {'reused' if r.reused else 'run now'} | {_minutes(r.wall_s)} |"
                  for name, mine in runs.items() for r in mine]
+    total_s = sum(r.wall_s for mine in runs.values() for r in mine if not math.isnan(r.wall_s))
     parts = [
         "# The paper's tables over seeds " + ", ".join(str(s) for s in seeds),
         "",
@@ -65,8 +70,10 @@ def report_markdown(rows: Sequence[RowFigures], runs: Mapping[str, Sequence[Eval
         "",
         "## Runs",
         "",
-        "| evaluation | seed | MLflow run | |",
-        "|---|---|---|---|",
+        f"Each run's wall time is its own, whenever it ran (together {_minutes(total_s)}).",
+        "",
+        "| evaluation | seed | MLflow run | | wall time |",
+        "|---|---|---|---|---|",
         *run_lines,
     ]
     if figures:
@@ -91,9 +98,12 @@ def splice_readme(path: str | Path, table: str, seeds: Sequence[int]) -> None:
     path.write_text(pattern.sub(lambda _: readme_section(table, seeds), text))
 
 
-def readme_table_header(path: str | Path) -> tuple[str, ...]:
-    """The header cells of the table in the report section of ``path``."""
+def readme_table(path: str | Path) -> list[tuple[str, ...]]:
+    """The cells of the table in the report section of ``path``, header first (the rule line
+    left out)."""
     text = Path(path).read_text()
+    if text.count(BEGIN) != 1 or text.count(END) != 1:
+        raise ConfigError(f"{path} needs one {BEGIN} ... {END} section for the report's table")
     section = text[text.index(BEGIN): text.index(END)]
-    header = next(line for line in section.splitlines() if line.startswith("| "))
-    return tuple(cell.strip() for cell in header.strip("|").split("|"))
+    lines = [line for line in section.splitlines() if line.startswith("| ")]
+    return [tuple(cell.strip() for cell in line.strip().strip("|").split("|")) for line in lines]
