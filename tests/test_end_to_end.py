@@ -108,6 +108,7 @@ def test_ball_approach_with_assertion_runs_end_to_end(tmp_path, tracking_overrid
         "robot=pioneer",
         "scenario=soccer_ball_approach",
         "scenario.episodes=8",
+        "scenario.figures.trajectories=0",  # no trajectory figures (this once crashed the run)
         *SMALL_ASSERTION_MODELS,
         "robot.actions.goto_pose.n_train=30",
         "collection.chunk_size=20",
@@ -118,7 +119,10 @@ def test_ball_approach_with_assertion_runs_end_to_end(tmp_path, tracking_overrid
     assert "failure model of approach_ball" in out and "failure model of goto_pose_near_ball" in out
     assert "failure model of approach_ball_from_subgoal" in out
     assert "Table III (soccer_ball_approach" in out and "without_assertion -> with_assertion" in out
-    _, table = scenario_table(tmp_path, "soccer_ball_approach", "tables/episodes.csv")
+    run, table = scenario_table(tmp_path, "soccer_ball_approach", "tables/episodes.csv")
+    assert run.info.status == "FINISHED"
+    figures = [a.path for a in mlflow.MlflowClient(f"sqlite:///{tmp_path / 'mlflow.db'}").list_artifacts(run.info.run_id, "figures")]
+    assert not any("trajectories" in f or "asserted_subgoals" in f for f in figures), figures
     assert sorted(table["mode"].unique()) == ["with_assertion", "without_assertion"]
     assert len(table) == 16
     plain = table[table["mode"] == "without_assertion"]

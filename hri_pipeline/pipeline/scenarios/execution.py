@@ -210,7 +210,21 @@ def _oracle(ctx: RunContext, s: ExecutionScenario, setups: Mapping[int, Executio
 def _figures(ctx: RunContext, s: ExecutionScenario, setups: Mapping[int, ExecutionSetup], tasks: Sequence[EpisodeTask],
              jobs: Sequence[EpisodeJob], table: pd.DataFrame, results) -> None:
     """Trajectories of a few episodes (their jobs run again, recording; seeded, so the same
-    executions), Fig. 11 for episodes with asserted subgoals, Fig. 9 for the first episode."""
+    executions), Fig. 11 for episodes with asserted subgoals, Fig. 9 for the first episode;
+    ``figures.trajectories: 0`` leaves out the trajectory figures."""
+    if s.figures.trajectories and tasks:
+        _trajectory_figures(ctx, s, setups, tasks, jobs, table)
+    vary = s.figures.search_space_parameter
+    if vary and tasks:
+        chosen = {m: dict(o.free_values) for e, m, o in results if e == tasks[0].episode}
+        figure = execution_plots.search_space_figure(tasks[0].plan, setups[tasks[0].episode].predictors, vary, chosen)
+        _log_figure(ctx, figure, f"figures/search_space_{vary}.png")
+
+
+def _trajectory_figures(ctx: RunContext, s: ExecutionScenario, setups: Mapping[int, ExecutionSetup],
+                        tasks: Sequence[EpisodeTask], jobs: Sequence[EpisodeJob], table: pd.DataFrame) -> None:
+    """The first ``figures.trajectories`` episodes' executions (Fig. 12 for letters, else top
+    down) and Fig. 11 for those of them with asserted subgoals."""
     modes = list(s.modes)
     n = s.figures.trajectories
     shown = [t.episode for t in tasks[:n]]
@@ -218,18 +232,13 @@ def _figures(ctx: RunContext, s: ExecutionScenario, setups: Mapping[int, Executi
     if s.task.letters is not None:
         figure = execution_plots.letters_figure(recorded, [t.plan for t in tasks[:n]], modes)
         _log_figure(ctx, figure, "figures/letters_joint_space.png")
-    else:
-        _log_figure(ctx, execution_plots.top_down_figure(recorded, modes), "figures/trajectories_top_down.png")
-        asserted = execution_plots.shown_asserted(table, n)
-        if asserted:
-            again = _rerun(ctx, setups, [j for j in jobs if j.episode in asserted])
-            figure = execution_plots.top_down_figure(again, modes, "asserted subgoals (arrows: the pose the leg drives to), ball (orange)")
-            _log_figure(ctx, figure, "figures/asserted_subgoals.png")
-    vary = s.figures.search_space_parameter
-    if vary and tasks:
-        chosen = {m: dict(o.free_values) for e, m, o in results if e == tasks[0].episode}
-        figure = execution_plots.search_space_figure(tasks[0].plan, setups[tasks[0].episode].predictors, vary, chosen)
-        _log_figure(ctx, figure, f"figures/search_space_{vary}.png")
+        return
+    _log_figure(ctx, execution_plots.top_down_figure(recorded, modes), "figures/trajectories_top_down.png")
+    asserted = execution_plots.shown_asserted(table, n)
+    if asserted:
+        again = _rerun(ctx, setups, [j for j in jobs if j.episode in asserted])
+        figure = execution_plots.top_down_figure(again, modes, "asserted subgoals (arrows: the pose the leg drives to), ball (orange)")
+        _log_figure(ctx, figure, "figures/asserted_subgoals.png")
 
 
 def _rerun(ctx: RunContext, setups: Mapping[int, ExecutionSetup], jobs: Sequence[EpisodeJob]):
