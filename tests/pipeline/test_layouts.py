@@ -1,10 +1,12 @@
-"""The kitchen room layouts in layouts/scenario/: each joins through hydra.searchpath as an
-execution scenario with kitchen_two_cups' modes, and every layout its sampler can draw (the
-corners of its table ranges) is one the path planner accepts."""
+"""The kitchen room layouts in layouts/scenario/ and those layouts/random_layouts.py writes: each
+joins through hydra.searchpath as an execution scenario with kitchen_two_cups' modes, and every
+layout its sampler can draw (the corners of its table ranges) is one the path planner accepts."""
 
 from __future__ import annotations
 
 import itertools
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -30,7 +32,20 @@ def test_there_are_layouts():
 
 @pytest.mark.parametrize("name", NAMES)
 def test_layout_is_an_execution_scenario_the_planner_accepts(name, planner):
-    cfg = compose_config(["robot=b21", f"scenario={name}", f"hydra.searchpath=[file://{LAYOUTS}]"])
+    check_layout_scenario(name, LAYOUTS, planner)
+
+
+def test_random_layouts_are_execution_scenarios_the_planner_accepts(tmp_path, planner):
+    subprocess.run([sys.executable, str(LAYOUTS / "random_layouts.py"), str(tmp_path), "--count", "4", "--seed", "7"],
+                   check=True, capture_output=True)
+    names = sorted(p.stem for p in (tmp_path / "scenario").glob("*.yaml"))
+    assert names == [f"kitchen_two_cups_random{i}" for i in range(4)]
+    for name in names:
+        check_layout_scenario(name, tmp_path, planner)
+
+
+def check_layout_scenario(name, searchpath, planner):
+    cfg = compose_config(["robot=b21", f"scenario={name}", f"hydra.searchpath=[file://{searchpath}]"])
     scenario = load_scenario(OmegaConf.to_container(cfg.scenario, resolve=True))
     base = load_scenario(OmegaConf.to_container(compose_config(["robot=b21", "scenario=kitchen_two_cups"]).scenario, resolve=True))
     assert isinstance(scenario, ExecutionScenario) and scenario.name == name
