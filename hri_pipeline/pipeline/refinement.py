@@ -221,7 +221,9 @@ class Refinement:
 @dataclass(frozen=True)
 class AllChecks:
     """Several failure checks of one step: it passes where all do; its risk is the largest any
-    of them prices; relaxing it relaxes each check that can be."""
+    of them prices; relaxing it relaxes each check that can be. A check is asked only about
+    the rows the checks before it accepted (a rejected row's risk is that of the checks that
+    saw it: the objective is INVALID there whatever it is)."""
 
     checks: tuple[Validity, ...]
 
@@ -229,8 +231,16 @@ class AllChecks:
         return self.assess(columns)[0]
 
     def assess(self, columns: Mapping[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
-        verdicts = [assessed(check, columns) for check in self.checks]
-        return np.logical_and.reduce([v[0] for v in verdicts]), np.maximum.reduce([v[1] for v in verdicts])
+        n = len(next(iter(columns.values())))
+        ok, risk_s = np.ones(n, dtype=bool), np.zeros(n)
+        for check in self.checks:
+            rows = np.flatnonzero(ok)
+            if not len(rows):
+                break
+            passed, cost_s = assessed(check, _rows(columns, rows, n))
+            risk_s[rows] = np.maximum(risk_s[rows], cost_s)
+            ok[rows] = passed
+        return ok, risk_s
 
     def relaxed(self) -> "AllChecks | None":
         weaker = relaxed(self.checks)

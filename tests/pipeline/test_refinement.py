@@ -175,6 +175,20 @@ def test_all_checks_pass_where_each_does_price_the_larger_risk_and_relax_togethe
     assert refined.relaxations == 1 and refined.values[0] == pytest.approx(0.5, abs=0.02)  # a > 0.5, least risk
 
 
+def test_all_checks_ask_a_later_check_only_about_the_rows_the_earlier_ones_accepted():
+    asked = []
+
+    def positive(c):
+        asked.append(c["a"].copy())
+        return c["a"] > 0
+
+    columns = {"a": np.array([-2.0, -1.0, 1.0, 2.0])}
+    ok, risk = AllChecks((lambda c: np.abs(c["a"]) < 1.5, positive, _Priced())).assess(columns)
+    assert ok.tolist() == [False, False, True, False]
+    np.testing.assert_allclose(asked[0], [-1.0, 1.0])  # -2 and 2 were rejected by the first check
+    assert risk[2] == pytest.approx(2.5)  # a row that passes carries the priced check's risk
+
+
 def test_a_step_with_nothing_to_choose_reports_its_duration_model_whatever_the_checks():
     plan = InstantiatedPlan((InstantiatedStep(0, "second", "second", ("p2", "p3"), (StepParameter("a", value=0.0),)),), ())
     reject = {"second": lambda c: np.zeros(len(c["a"]), dtype=bool)}
