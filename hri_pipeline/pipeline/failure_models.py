@@ -55,24 +55,34 @@ class SuccessPredictor:
         return None
 
     def __call__(self, columns: Mapping[str, np.ndarray]) -> np.ndarray:
-        return self._verdict(self._variant_shares(columns)).all(axis=0)
+        return self._passed_and_least_share(columns)[0]
 
     def assess(self, columns: Mapping[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
-        """The verdict and the expected seconds lost to failure (at the least sure margin)."""
-        shares = self._variant_shares(columns)
-        return self._verdict(shares).all(axis=0), self.failure_cost_s * (1.0 - shares.min(axis=0))
+        """The verdict and the expected seconds lost to failure (at the least sure margin; a
+        rejected row's is priced at the point alone: refinement never runs it)."""
+        passed, least = self._passed_and_least_share(columns)
+        return passed, self.failure_cost_s * (1.0 - least)
 
-    def _variant_shares(self, columns: Mapping[str, np.ndarray]) -> np.ndarray:
-        """(1 + 2 * len(margins), n) success shares: at the point and moved by each margin."""
+    def _passed_and_least_share(self, columns: Mapping[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+        """Per row: whether it passes at the point and at every margin, and its least success
+        share. The margins are asked about only the rows that pass at the point (the others
+        fail whatever the margins say), in one classifier call for all of them."""
         n = len(next(iter(columns.values())))
-        if not self.margins and all(np.ndim(v) == 1 for v in columns.values()):
-            return self._shares(columns)[None, :]  # the point alone: no copies
+        point = {k: np.broadcast_to(np.asarray(v, dtype=float), (n,)) for k, v in columns.items()}
+        least = np.asarray(self._shares(point), dtype=float)
+        passed = self._verdict(least)
+        rows = np.flatnonzero(passed)
+        if not self.margins or not len(rows):
+            return passed, least
         shifts = [(name, sign * float(delta)) for name, delta in self.margins.items() for sign in (-1.0, 1.0)]
-        variants = 1 + len(shifts)
-        stacked = {k: np.tile(np.broadcast_to(np.asarray(v, dtype=float), (n,)), variants) for k, v in columns.items()}
-        for i, (name, shift) in enumerate(shifts, start=1):
-            stacked[name][i * n : (i + 1) * n] += shift
-        return self._shares(stacked).reshape(variants, n)  # one classifier call for all
+        m = len(rows)
+        stacked = {k: np.tile(v[rows], len(shifts)) for k, v in point.items()}
+        for i, (name, shift) in enumerate(shifts):
+            stacked[name][i * m : (i + 1) * m] += shift
+        shifted = np.asarray(self._shares(stacked), dtype=float).reshape(len(shifts), m)
+        least[rows] = np.minimum(least[rows], shifted.min(axis=0))
+        passed[rows] = self._verdict(shifted).all(axis=0)
+        return passed, least
 
     def _verdict(self, share: np.ndarray) -> np.ndarray:
         if self.min_probability <= 0.5 and not self.laplace:

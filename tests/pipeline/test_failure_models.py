@@ -110,3 +110,24 @@ def test_success_predictor_prices_failure_at_its_least_sure_margin():
     assert ok.tolist() == [True, True]  # 0.7 >= 0.6 also at x + 0.5
     np.testing.assert_allclose(cost, [0.0, 20.0 * 0.3])  # x = 0.7 may start at 1.2: 3 in 10 fail there
     np.testing.assert_array_equal(check({"x": np.array([0.2, 0.7])}), ok)
+
+
+def test_margins_are_asked_only_about_rows_that_pass_at_the_point():
+    from sklearn.tree import DecisionTreeClassifier
+
+    from hri_pipeline.features import RawFeatures
+    from hri_pipeline.pipeline.failure_models import SuccessPredictor
+
+    class Counted(RawFeatures):
+        asked: list = []
+
+        def transform(self, columns):
+            Counted.asked.append(np.asarray(columns["x"]).copy())
+            return super().transform(columns)
+
+    model = DecisionTreeClassifier().fit(np.array([[0.0], [1.0], [2.0], [3.0]]), [False, True, True, False])
+    check = SuccessPredictor(model, Counted(["x"]), 0.6, {"x": 0.3}, failure_cost_s=10.0)
+    ok, cost = check.assess({"x": np.array([0.0, 0.7, 1.5, 3.0])})  # success between 0.5 and 2.5
+    assert ok.tolist() == [False, False, True, False]  # 0.7 passes, but not moved to 0.4
+    np.testing.assert_allclose(Counted.asked[1], [0.4, 1.2, 1.0, 1.8])  # only 0.7 and 1.5 moved, in one call
+    np.testing.assert_allclose(cost, [10.0, 10.0, 0.0, 10.0])  # 0.7 at its least sure margin (0.4)
