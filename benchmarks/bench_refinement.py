@@ -17,7 +17,9 @@ simulation); ``--store-<chain> DIR`` reuses the models of a finished run (``DIR/
 pass a copy, with ``collection.reuse=any``).
 
 Usage: ``python benchmarks/bench_refinement.py [--chains soccer,kitchen] [--episodes 10]
-[--baseline REV] [--store-soccer DIR] [--store-kitchen DIR] [--profile]``
+[--baseline REV] [--store-soccer DIR] [--store-kitchen DIR] [--oracle-episodes N] [--profile]``
+(``--oracle-episodes N``: also the oracle's decisions at every point of its grid on the first N
+episodes, where most approaches are asserted and the subgoal's checks do most of the work.)
 """
 
 from __future__ import annotations
@@ -61,6 +63,8 @@ class Bench:
     optimizer: Any
     seed: int
     execution_plan: Any
+    oracle_jobs: list[Any]
+    """The oracle's grid (``EpisodeJob``: episode, pinned values) on the first ``--oracle-episodes``."""
 
 
 def purge_package() -> None:
@@ -68,7 +72,7 @@ def purge_package() -> None:
         del sys.modules[name]
 
 
-def build(code: Path, chain: str, seed: int, episodes: int, store: str | None, cache: str) -> Bench:
+def build(code: Path, chain: str, seed: int, episodes: int, store: str | None, cache: str, oracle_episodes: int) -> Bench:
     """The chain's bench as the code at ``code`` builds it (imported afresh, then dropped from
     ``sys.modules``)."""
     purge_package()
@@ -82,6 +86,7 @@ def build(code: Path, chain: str, seed: int, episodes: int, store: str | None, c
         context_builder = importlib.import_module("hri_pipeline.pipeline.context_builder")
         settings = importlib.import_module("hri_pipeline.pipeline.scenario_settings")
         assertion = importlib.import_module("hri_pipeline.pipeline.assertion")
+        oracle = importlib.import_module("hri_pipeline.pipeline.oracle")
         assert Path(setup.__file__).is_relative_to(code), f"imported {setup.__file__}, not from {code}"
         robot, scenario = CHAINS[chain]
         root = Path(store or f"{cache}/{chain}").resolve()
@@ -99,8 +104,12 @@ def build(code: Path, chain: str, seed: int, episodes: int, store: str | None, c
             predictors = setup.predictors_for(ctx, s, setup.scenario_skills(tasks, s))
             models = setup.failure_checks(ctx, s, lambda trained: None)
         modes = setup.build_modes(ctx, s, models)
+        jobs = []
+        if oracle_episodes:
+            modes[oracle.ORACLE_MODE] = oracle.oracle_mode(modes[s.oracle.like])
+            jobs = oracle.grid_jobs(tasks[:oracle_episodes], s.oracle.points_per_parameter, 1)
         optimizer = instantiate(setup.scenario_optimizer(ctx, s), _convert_="all")
-        return Bench(chain, tasks, predictors, modes, optimizer, seed, assertion.ExecutionPlan)
+        return Bench(chain, tasks, predictors, modes, optimizer, seed, assertion.ExecutionPlan, jobs)
     finally:
         sys.path.remove(str(code))
         purge_package()
@@ -135,13 +144,14 @@ class Decision:
         return float(result.fun) if result is not None else float("nan")
 
 
-def replay(bench: Bench, task: Any, mode_name: str) -> list[Decision]:
+def replay(bench: Bench, task: Any, mode_name: str, pinned: Mapping[str, float] | None = None) -> list[Decision]:
     """Every decision of ``mode_name`` on ``task`` with the episode's optimizer seed, each step
-    starting where the plan says (no physics)."""
+    starting where the plan says (no physics); ``pinned``: free values fixed beforehand (the
+    oracle's grid point)."""
     mode = bench.modes[mode_name]
     rng = np.random.default_rng(np.random.SeedSequence([bench.seed, 8, task.episode]))
     current = bench.execution_plan.of(task.plan)
-    fixed = dict(mode.fixed_values(task.plan))
+    fixed = {**mode.fixed_values(task.plan), **dict(pinned or {})}
     out = []
     k = 0
     while k < len(current.plan.steps):
@@ -196,6 +206,15 @@ def run_chain(benches: Mapping[str, Bench], profile: str | None) -> dict[str, li
                 decisions[variant] += replay(bench, bench.tasks[i], mode)
                 if profiler and variant == profile:
                     profiler.disable()
+    for i, job in enumerate(first.oracle_jobs):  # the oracle's grid: the same points in every variant
+        for variant in (list(benches) if i % 2 == 0 else list(benches)[::-1]):
+            bench = benches[variant]
+            task = next(t for t in bench.tasks if t.episode == job.episode)
+            if profiler and variant == profile:
+                profiler.enable()
+            decisions[variant] += replay(bench, task, job.mode, job.pinned)
+            if profiler and variant == profile:
+                profiler.disable()
     if profiler:
         pstats.Stats(profiler).sort_stats("cumulative").print_stats(30)
         pstats.Stats(profiler).sort_stats("tottime").print_stats(20)
@@ -212,6 +231,8 @@ def main() -> None:
     parser.add_argument("--store-soccer", default=None)
     parser.add_argument("--store-kitchen", default=None)
     parser.add_argument("--cache", default="/tmp/bench_refinement")
+    parser.add_argument("--oracle-episodes", type=int, default=0,
+                        help="also replay the oracle's grid on this many episodes (0: none)")
     parser.add_argument("--profile", choices=["old", "new"], default=None)
     parser.add_argument("--new-optimizer", default="", help="constructor arguments of the new variant's optimizer "
                         "over the scenario's, e.g. patience=5,population_size=60 (its choices then differ)")
@@ -226,8 +247,8 @@ def main() -> None:
         code = {"old": baseline_code(revision, args.cache), **code}
         print(f"old: {revision[:12]} ({code['old']}), new: {REPO}")
     for chain in args.chains.split(","):
-        benches = {v: build(path, chain, args.seed, args.episodes, getattr(args, f"store_{chain}"), args.cache)
-                   for v, path in code.items()}
+        benches = {v: build(path, chain, args.seed, args.episodes, getattr(args, f"store_{chain}"), args.cache,
+                            args.oracle_episodes) for v, path in code.items()}
         if changed:
             optimizer = benches["new"].optimizer
             benches["new"].optimizer = type(optimizer)(**{**optimizer.get_params(), **changed})
@@ -235,6 +256,7 @@ def main() -> None:
         decisions = run_chain(benches, args.profile)
         first = next(iter(benches.values()))
         modes = [m for m in first.modes if first.modes[m].parameters != "fixed"]
+        modes += sorted({job.mode for job in first.oracle_jobs})
         print(f"\n{chain}: {len(first.tasks)} episodes (seed {args.seed}), modes {modes}; ms per refinement "
               f"(optimisation only, as the pipeline reports) and per decision (Mode.choose)")
         print(f"  {'variant':<8}{'mode':<10}{'n':>6}{'med ms':>10}{'p95 ms':>10}{'choose med':>12}{'choose p95':>12}")
