@@ -68,7 +68,7 @@ class SuccessPredictor:
         share. The margins are asked about only the rows that pass at the point (the others
         fail whatever the margins say), in one classifier call for all of them."""
         n = len(next(iter(columns.values())))
-        point = {k: np.broadcast_to(np.asarray(v, dtype=float), (n,)) for k, v in columns.items()}
+        point = {k: v if np.ndim(v) == 1 else np.broadcast_to(np.asarray(v, dtype=float), (n,)) for k, v in columns.items()}
         least = np.asarray(self._shares(point), dtype=float)
         passed = self._verdict(least)
         rows = np.flatnonzero(passed)
@@ -76,7 +76,7 @@ class SuccessPredictor:
             return passed, least
         shifts = [(name, sign * float(delta)) for name, delta in self.margins.items() for sign in (-1.0, 1.0)]
         m = len(rows)
-        stacked = {k: np.tile(v[rows], len(shifts)) for k, v in point.items()}
+        stacked = {k: np.tile(np.asarray(v[rows], dtype=float), len(shifts)) for k, v in point.items()}
         for i, (name, shift) in enumerate(shifts):
             stacked[name][i * m : (i + 1) * m] += shift
         shifted = np.asarray(self._shares(stacked), dtype=float).reshape(len(shifts), m)
