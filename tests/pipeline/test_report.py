@@ -88,6 +88,24 @@ def test_splicing_replaces_only_the_report_section(tmp_path):
         splice_readme(readme, "t", (0,))
 
 
+def test_the_readme_results_are_the_paper_report_table():
+    """README.md's report section holds what ``scenario=paper_report scenario.report.readme=README.md``
+    writes: the report's header and one line per row of ``scenarios/paper_report.yaml``, in
+    order, each with every cell (so a changed report must be regenerated into the README)."""
+    from pathlib import Path
+
+    from omegaconf import OmegaConf
+
+    from tests.conftest import compose_config
+
+    table = readme_table(Path(__file__).resolve().parents[2] / "README.md")
+    s = load_scenario(OmegaConf.to_container(compose_config(["scenario=paper_report"]).scenario, resolve=True))
+    assert table[0] == TABLE_HEADER
+    assert [line[:2] for line in table[1:]] == [(r.table, r.label) for r in s.rows]
+    assert all(len(line) == len(TABLE_HEADER) for line in table[1:])
+    assert all(line[2] and line[3] for line in table[1:])  # every row has its figures
+
+
 def test_evaluations_inherit_where_results_go_but_not_what_the_report_chooses():
     given = ["scenario=paper_report", "scenario.report.seeds=[0]", "seed=3", "robot=b21", "workers=1",
              "tracking.tracking_uri=sqlite:///x.db", "hydra.searchpath=[file:///l]", "+stages=[report]"]
