@@ -90,6 +90,7 @@ def build(code: Path, chain: str, seed: int, episodes: int, store: str | None, c
         assert Path(setup.__file__).is_relative_to(code), f"imported {setup.__file__}, not from {code}"
         robot, scenario = CHAINS[chain]
         root = Path(store or f"{cache}/{chain}").resolve()
+        root.mkdir(parents=True, exist_ok=True)  # a fresh cache: its store is created on first use
         overrides = [f"robot={robot}", f"scenario={scenario}", f"seed={seed}", f"scenario.episodes={episodes}",
                      f"tracking.tracking_uri=sqlite:///{root}/mlflow.db", f"tracking.artifact_root={root}/mlartifacts",
                      f"data_dir={root}/data", "show_progress=false", "workers=1"]

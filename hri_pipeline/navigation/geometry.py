@@ -16,12 +16,6 @@ def point_box_distance(point: np.ndarray, low: np.ndarray, high: np.ndarray) -> 
     return np.hypot(gap[..., 0], gap[..., 1])
 
 
-def point_box_gap(point: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
-    """Chebyshev (L-infinity) distance from ``point`` to the box: the largest ``c`` for which
-    the point is not inside the box grown by ``c`` on every side (0 inside)."""
-    return np.max(np.maximum(np.maximum(low - point, point - high), 0.0), axis=-1)
-
-
 def inside_box(point: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
     """Whether ``point`` lies strictly inside the box (not on its boundary)."""
     return np.all((point > low + _EPS) & (point < high - _EPS), axis=-1)

@@ -14,7 +14,9 @@ arm column reaches above a table's underside, so a base centre ``body_radius_m``
 of the top is clear of it. Corners, approach points and goals must lie in the room, at least
 ``wall_clearance_m`` from its walls (the base's radius and a little more).
 
-Only numpy: the skill that drives the path and the feature space that describes it to the
+The corner graphs are numpy batches, one per distinct layout (kept for the next call); each
+row's start and goal are joined to its graph by the compiled loops of ``kernels``. Only numpy
+and numba: the skill that drives the path and the feature space that describes it to the
 duration model use the same planner (``hri_pipeline.navigation`` imports nothing else).
 """
 
@@ -26,10 +28,9 @@ from typing import Sequence
 
 import numpy as np
 
-from hri_pipeline.navigation.geometry import inside_box, point_box_distance, point_box_gap, segment_hits_box
+from hri_pipeline.navigation import kernels
+from hri_pipeline.navigation.geometry import inside_box, point_box_distance, segment_hits_box
 
-_SLACK_M = 0.02
-"""How much closer than its own distance a segment from a start or goal near a table may come."""
 _CORNER_SIGNS = np.array([(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)])
 
 
@@ -149,121 +150,51 @@ class PathPlanner:
     # -- planning --------------------------------------------------------------------------
     def plan(self, start: np.ndarray, goal: np.ndarray, tables: np.ndarray) -> Paths:
         """Paths for ``start`` ``(n, 2)`` (x, y), ``goal`` ``(n, 3)`` (x, y, heading) and
-        table centres ``(n, k, 2)``."""
-        start = np.asarray(start, dtype=float).reshape(-1, 2)
+        table centres ``(n, k, 2)``: each distinct layout's corner graph here, each row's start
+        and goal joined to it by ``kernels.plan_rows``."""
+        start = np.ascontiguousarray(np.asarray(start, dtype=float).reshape(-1, 2))
         n = len(start)
         goal = np.asarray(goal, dtype=float).reshape(n, 3)
         tables = np.asarray(tables, dtype=float).reshape(n, -1, 2)
-        low, high = self._boxes(tables)
-        start = self._clear_of_tables(start, low, high)
-        g = goal[:, :2]
-        corners, corner_ok, distance, walks = self._corner_graphs(tables)
-        flat = tables.reshape(n, -1)
-        # the start's and the goal's side of the graph, once per distinct start and goal (an
-        # optimiser's candidates share the start, a failure check's margins move only it)
-        s_rows, s_of = _distinct(np.concatenate((start, flat), axis=1))
-        reach, first_for, clear_start = self._start_side(
-            start[s_rows], low[s_rows], high[s_rows], corners[s_rows], corner_ok[s_rows], distance[s_rows]
+        layouts, which = self._distinct_layouts(tables)
+        corners, corner_ok, distance, walks = self._corner_graphs(layouts)
+        low, high = self._boxes(layouts)
+        limit = np.array((self.room_length_m, self.room_width_m)) / 2.0 - self.wall_clearance_m
+        vertices, counts, found, approach = kernels.plan_rows(
+            start, np.ascontiguousarray(goal[:, :2]), np.cos(goal[:, 2]), np.sin(goal[:, 2]), which,
+            np.ascontiguousarray(low), np.ascontiguousarray(high), self.layouts_ok(layouts), corners, corner_ok,
+            distance, walks, np.array(self.approach_m), self.clearance_m, self.body_radius_m,
+            float(limit[0]), float(limit[1]),
         )
-        found, use_corners = np.zeros(n, dtype=bool), np.zeros(n, dtype=bool)
-        approach, point, last = np.zeros(n), g.copy(), np.zeros(n, dtype=int)
-        todo = np.arange(n)
-        for d in self.approach_m:  # the longest approach that works, row by row
-            g_rows, g_of = _distinct(np.concatenate((goal[todo], flat[todo]), axis=1))
-            g_rows = todo[g_rows]
-            p, p_ok, clear_p, from_corner = (part[g_of] for part in self._goal_side(
-                d, goal[g_rows], tables[g_rows], low[g_rows], high[g_rows], corners[g_rows], corner_ok[g_rows]
-            ))
-            via = reach[s_of[todo]] + from_corner  # (m, last corner)
-            direct = np.linalg.norm(p - start[todo], axis=-1)
-            direct[self._blocked(start[todo], p, np.minimum(clear_start[s_of[todo]], clear_p), low[todo], high[todo])] = np.inf
-            best_via = via.min(axis=1)
-            hit = p_ok & np.isfinite(np.minimum(direct, best_via))
-            rows = todo[hit]
-            found[rows], approach[rows], point[rows] = True, d, p[hit]
-            use_corners[rows] = best_via[hit] < direct[hit]
-            last[rows] = via[hit].argmin(axis=1)
-            todo = todo[~hit]
-            if not len(todo):
-                break
-        first = first_for[s_of, last]
-        return self._assemble(start, g, corners, walks, point, approach, found, use_corners, first, last)
-
-    def _start_side(self, start, low, high, corners, corner_ok, distance) -> tuple[np.ndarray, ...]:
-        """Per start: the shortest distance to each corner through the corner graph, the
-        first corner on that way, and the start's own clearance from each table."""
-        clear_start = self._own_clearance(start, low, high)  # (m, k)
-        to_corner = np.linalg.norm(corners - start[:, None], axis=-1)  # (m, c)
-        to_corner[~corner_ok | self._blocked(start[:, None], corners, clear_start[:, None], low[:, None], high[:, None])] = np.inf
-        to_last = to_corner[:, :, None] + distance  # (m, first corner, last corner)
-        return to_last.min(axis=1), to_last.argmin(axis=1), clear_start
-
-    def _goal_side(self, d: float, goal, tables, low, high, corners, corner_ok) -> tuple[np.ndarray, ...]:
-        """Per goal, for the approach distance ``d``: the approach point, whether it is usable
-        (the goal and it in the room and clear of the tables, the straight approach clear), its
-        own clearance, and the distance to it from each corner that sees it."""
-        g = goal[:, :2]
-        point = g - d * np.stack((np.cos(goal[:, 2]), np.sin(goal[:, 2])), axis=-1)
-        clear_point = self._own_clearance(point, low, high)  # (m, k)
-        ok = self.layouts_ok(tables) & self.in_room(g) & ~self.touches_table(g[:, None], tables)[:, 0]
-        if d > 0.0:
-            ok &= self.in_room(point) & ~self.touches_table(point[:, None], tables)[:, 0]
-            ok &= ~self._blocked(point, g, np.minimum(clear_point, self._own_clearance(g, low, high)), low, high)
-        from_corner = np.linalg.norm(corners - point[:, None], axis=-1)  # (m, c)
-        from_corner[~corner_ok | self._blocked(corners, point[:, None], clear_point[:, None], low[:, None], high[:, None])] = np.inf
-        return point, ok, clear_point, from_corner
+        return Paths(vertices, counts, found, approach)
 
     # -- parts -----------------------------------------------------------------------------
     def _boxes(self, tables: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         half = np.asarray(self.table_size_m) / 2.0
         return tables - half, tables + half
 
-    def _clear_of_tables(self, points: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
-        """``(n, 2)`` points moved out to ``body_radius_m`` from any table they are closer to
-        (a base is never inside a table; a start moved there by a failure model's margins is
-        planned from where the base would have stopped)."""
-        r = self.body_radius_m
-        out = points.copy()
-        for k in range(low.shape[1]):
-            lo, hi = low[:, k], high[:, k]
-            nearest = np.clip(out, lo, hi)
-            away = out - nearest
-            d = np.hypot(away[:, 0], away[:, 1])
-            outside = d > 1e-9
-            scale = np.where(outside, r / np.maximum(d, 1e-9), 0.0)
-            pushed = np.where(outside[:, None], nearest + away * scale[:, None], out)
-            # inside the box: out through the nearest side
-            gaps = np.stack((out[:, 0] - lo[:, 0], hi[:, 0] - out[:, 0], out[:, 1] - lo[:, 1], hi[:, 1] - out[:, 1]), axis=1)
-            side = np.argmin(gaps, axis=1)
-            exit_point = out.copy()
-            exit_point[:, 0] = np.where(side == 0, lo[:, 0] - r, np.where(side == 1, hi[:, 0] + r, out[:, 0]))
-            exit_point[:, 1] = np.where(side == 2, lo[:, 1] - r, np.where(side == 3, hi[:, 1] + r, out[:, 1]))
-            pushed = np.where(outside[:, None], pushed, exit_point)
-            out = np.where((d < r)[:, None], pushed, out)
-        return out
-
-    def _own_clearance(self, points: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
-        """Per table, the clearance segments from ``points`` keep: ``clearance_m``, or less for
-        a point that is itself closer (minus a slack, so that its own segments may leave). The
-        tables are grown as boxes, so closer is measured as they grow (Chebyshev distance: a
-        point diagonally off a table's corner is closer to its grown box than to the table)."""
-        d = point_box_gap(points[..., None, :], low, high)
-        return np.clip(d - _SLACK_M, 0.0, self.clearance_m)
-
     def _blocked(self, a: np.ndarray, b: np.ndarray, clearance: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
         """Whether segments a-b pass through any table grown by ``clearance`` (last axis: tables)."""
         grow = clearance[..., None]
         return np.any(segment_hits_box(a[..., None, :], b[..., None, :], low - grow, high + grow), axis=-1)
 
-    def _corner_graphs(self, tables: np.ndarray) -> tuple[np.ndarray, ...]:
-        """``_corner_graph`` of each row's layout, computed once per distinct layout."""
+    @staticmethod
+    def _distinct_layouts(tables: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The distinct layouts ``(u, k, 2)`` of the rows and each row's index among them."""
         flat = tables.reshape(len(tables), -1)
         if np.all(flat == flat[0]):  # the optimiser's candidates share their episode's layout
-            graphs = self._layout_graph(flat[0].tobytes())
-            return tuple(np.broadcast_to(part, (len(flat),) + part.shape[1:]) for part in graphs)
+            return tables[:1], np.zeros(len(tables), dtype=np.int64)
         layouts, which = np.unique(flat, axis=0, return_inverse=True)
-        graphs = self._corner_graph(layouts.reshape(len(layouts), -1, 2))
-        return tuple(part[which.reshape(-1)] for part in graphs)
+        return layouts.reshape(len(layouts), -1, 2), which.reshape(-1).astype(np.int64)
+
+    def _corner_graphs(self, layouts: np.ndarray) -> tuple[np.ndarray, ...]:
+        """``_corner_graph`` of ``(u, k, 2)`` distinct layouts (one: kept for the next call)."""
+        if len(layouts) == 1:
+            return self._layout_graph(np.ascontiguousarray(layouts).tobytes())
+        graphs = tuple(np.ascontiguousarray(part) for part in self._corner_graph(layouts))
+        for part in graphs:
+            part.flags.writeable = False  # as the kept ones: one compiled variant of the kernel
+        return graphs
 
     @functools.lru_cache(maxsize=64)
     def _layout_graph(self, layout: bytes) -> tuple[np.ndarray, ...]:
@@ -303,31 +234,6 @@ class PathPlanner:
             here = walk[-1]
             walk.append(np.where(here == last, last, nxt[layout, here, last]))
         return corners, ok, distance, np.stack(walk, axis=-1)
-
-    def _assemble(self, start, goal, corners, walks, point, approach, found, use_corners, first, last) -> Paths:
-        """Vertices start, [corners first ... last], [approach point], goal, padded with the goal."""
-        n, c = corners.shape[:2]
-        rows = np.arange(n)
-        sequence = walks[rows, first, last]  # (n, c), ends by repeating `last`
-        n_corners = np.where(use_corners, 1 + np.argmax(sequence == last[:, None], axis=1), 0)
-        vertices = np.repeat(goal[:, None], c + 3, axis=1)
-        vertices[:, 0] = start
-        on_path = (np.arange(c)[None, :] < n_corners[:, None])[..., None]
-        vertices[:, 1 : 1 + c] = np.where(on_path, corners[rows[:, None], sequence], goal[:, None])
-        has_approach = found & (approach > 0.0)
-        vertices[rows[has_approach], 1 + n_corners[has_approach]] = point[has_approach]
-        counts = 2 + n_corners + has_approach
-        return Paths(vertices, counts, found, np.where(found, approach, 0.0))
-
-
-def _distinct(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """One representative row index per distinct row, and each row's representative's position."""
-    if np.all(rows == rows[0]):
-        return np.zeros(1, dtype=int), np.zeros(len(rows), dtype=int)
-    rows = np.ascontiguousarray(rows) + 0.0  # one void scalar per row (and -0.0 == 0.0)
-    keys = rows.view(np.dtype((np.void, rows.dtype.itemsize * rows.shape[1]))).ravel()
-    _, first, inverse = np.unique(keys, return_index=True, return_inverse=True)
-    return first, inverse.reshape(-1)
 
 
 def _box_gap(a: np.ndarray, b: np.ndarray, half: np.ndarray) -> np.ndarray:
