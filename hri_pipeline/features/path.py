@@ -24,7 +24,8 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from hri_pipeline.features.base import Columns, gather, wrap_angle
+from hri_pipeline.features._path_kernels import segment_geometry
+from hri_pipeline.features.base import Columns, gather
 
 PATH_FEATURES = (
     "path_length", "straight_m", "start_turn", "end_turn", "corner_turn", "max_corner_turn", "n_corners",
@@ -57,19 +58,15 @@ class PathFeatures:
         x, y, phi, v, x_g, y_g, phi_g = values[:7]
         tables = np.stack(values[7:], axis=1).reshape(len(x), len(self.tables), 2)
         paths = self.planner.plan(np.column_stack((x, y)), np.column_stack((x_g, y_g, phi_g)), tables)
-        points, counts = paths.vertices, paths.counts
-        n, m = points.shape[:2]
-        steps = np.diff(points, axis=1)
-        heading = np.arctan2(steps[..., 1], steps[..., 0])  # (n, m - 1)
-        rows = np.arange(n)
-        turns = np.abs(wrap_angle(np.diff(heading, axis=1)))  # at vertices 1 .. m - 2
-        inner = np.arange(1, m - 1)[None, :] <= (counts - 2)[:, None]
-        turns = np.where(inner, turns, 0.0)
+        counts = np.ascontiguousarray(paths.counts, dtype=np.int64)
+        lengths, turns, start_turn, end_turn = segment_geometry(
+            np.ascontiguousarray(paths.vertices, dtype=float), counts, np.ascontiguousarray(phi), np.ascontiguousarray(phi_g)
+        )
         return np.column_stack((
-            np.linalg.norm(steps, axis=-1).sum(axis=1),
+            lengths.sum(axis=1),
             np.hypot(x_g - x, y_g - y),
-            np.abs(wrap_angle(heading[:, 0] - phi)),
-            np.abs(wrap_angle(phi_g - heading[rows, counts - 2])),
+            start_turn,
+            end_turn,
             turns.sum(axis=1),
             turns.max(axis=1, initial=0.0),
             (counts - 2).astype(float),
