@@ -144,23 +144,27 @@ def plan_rows(start, goal, cos_h, sin_h, which, low, high, layout_ok, corners, c
     approach_m = np.zeros(n)
     clear_s, clear_p, clear_g, both = np.empty(k), np.empty(k), np.empty(k), np.empty(k)
     reach, first_for, via = np.empty(c), np.empty(c, dtype=np.int64), np.empty(c)
+    last_u, last_x, last_y, sx, sy = -1, np.nan, np.nan, np.nan, np.nan
     for i in range(n):
         u = which[i]
         lo, hi, cs, ok_c, dist = low[u], high[u], corners[u], corner_ok[u], distance[u]
-        sx, sy = _clear_of_tables(start[i, 0], start[i, 1], lo, hi, body_radius)
         gx, gy = goal[i, 0], goal[i, 1]
-        # the start's side: the shortest way to each corner through the corner graph
-        _own_clearance(sx, sy, lo, hi, clearance, clear_s)
-        for first in range(c):
-            if not ok_c[first] or _blocked(sx, sy, cs[first, 0], cs[first, 1], clear_s, lo, hi):
-                to_corner = np.inf
-            else:
-                dx, dy = cs[first, 0] - sx, cs[first, 1] - sy
-                to_corner = math.sqrt(dx * dx + dy * dy)
-            for last in range(c):
-                total = to_corner + dist[first, last]
-                if first == 0 or total < reach[last]:  # the first of equal ways, as argmin
-                    reach[last], first_for[last] = total, first
+        if not (u == last_u and start[i, 0] == last_x and start[i, 1] == last_y):
+            # the start's side (as the previous row's where they share it, as an optimiser's
+            # candidates do): the shortest way to each corner through the corner graph
+            last_u, last_x, last_y = u, start[i, 0], start[i, 1]
+            sx, sy = _clear_of_tables(last_x, last_y, lo, hi, body_radius)
+            _own_clearance(sx, sy, lo, hi, clearance, clear_s)
+            for first in range(c):
+                if not ok_c[first] or _blocked(sx, sy, cs[first, 0], cs[first, 1], clear_s, lo, hi):
+                    to_corner = np.inf
+                else:
+                    dx, dy = cs[first, 0] - sx, cs[first, 1] - sy
+                    to_corner = math.sqrt(dx * dx + dy * dy)
+                for last in range(c):
+                    total = to_corner + dist[first, last]
+                    if first == 0 or total < reach[last]:  # the first of equal ways, as argmin
+                        reach[last], first_for[last] = total, first
         # the goal's side: the longest approach that works
         use_corners, last_corner, px, py, hit = False, 0, gx, gy, False
         goal_ok = layout_ok[u] and _in_room(gx, gy, limit_x, limit_y) and not _touches(gx, gy, lo, hi, body_radius)
