@@ -4,8 +4,10 @@ An optimiser asks a failure model about thousands of candidate rows per second, 
 at a time; scikit-learn's ``predict_proba`` then spends more on input validation, its forest's
 thread pool and per-call normalisation than on the trees. ``CompiledTrees`` keeps each tree's
 per-node share of the class (and its Laplace-corrected share, (s + 1) / (n + 2) of the node's
-n training rows) precomputed, so a call is one leaf lookup (``Tree.apply``) per tree and one
-gather. The shares are computed with the same float operations, and summed over the trees in
+n training rows) precomputed, with every tree's nodes in one flat table, so a call is one
+compiled pass (numba) that walks each row down each tree as ``Tree.apply`` does (float32 inputs
+against the float64 thresholds, NaN where the tree learned to send it) and sums the leaves'
+shares. The shares are computed with the same float operations, and summed over the trees in
 the same order, as ``predict_proba``: the probabilities are identical, not merely close.
 """
 
@@ -14,6 +16,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+import numba
 import numpy as np
 from sklearn.ensemble import ExtraTreesClassifier, RandomForestClassifier
 from sklearn.tree import DecisionTreeClassifier
@@ -22,14 +25,22 @@ from sklearn.utils import check_array
 
 @dataclass(frozen=True, eq=False)
 class CompiledTrees:
-    """Per-tree node shares of one class; ``shares(X)`` is ``predict_proba(X)[:, class]``."""
+    """Every tree's nodes in flat arrays, with per-node shares of one class; ``shares(X)`` is
+    ``predict_proba(X)[:, class]``."""
 
-    trees: tuple[Any, ...]
-    """The fitted ``sklearn.tree._tree.Tree`` objects (their ``apply`` finds each row's leaf)."""
-    share: tuple[np.ndarray, ...]
-    """Per tree, per node: the share of the class among the node's training weight."""
-    laplace_share: tuple[np.ndarray, ...]
-    """Per tree, per node: (share * n + 1) / (n + 2) with n the node's training rows."""
+    roots: np.ndarray
+    """Per tree, the index of its root node in the flat arrays."""
+    left: np.ndarray
+    """Per node, its left child's flat index (-1: a leaf); ``right`` likewise."""
+    right: np.ndarray
+    feature: np.ndarray
+    threshold: np.ndarray
+    missing_left: np.ndarray
+    """Per node, whether a NaN input goes left (as the tree learned)."""
+    share: np.ndarray
+    """Per node: the share of the class among the node's training weight."""
+    laplace_share: np.ndarray
+    """Per node: (share * n + 1) / (n + 2) with n the node's training rows."""
 
     @classmethod
     def of(cls, model: Any, label: Any) -> "CompiledTrees | None":
@@ -45,16 +56,29 @@ class CompiledTrees:
         if label not in classes:
             return None
         column = classes.index(label)
-        shares, laplace = [], []
+        parts: dict[str, list[np.ndarray]] = {k: [] for k in ("left", "right", "feature", "threshold", "missing_left", "share", "laplace")}
+        roots, offset = [], 0
         for estimator in estimators:
             tree = estimator.tree_
+            nodes = tree.__getstate__()["nodes"]
             weights = tree.value[:, 0, :]
             total = weights.sum(axis=1)
             share = weights[:, column] / np.where(total == 0.0, 1.0, total)  # predict_proba's normaliser
             n = tree.n_node_samples
-            shares.append(share)
-            laplace.append((share * n + 1.0) / (n + 2.0))
-        return cls(tuple(e.tree_ for e in estimators), tuple(shares), tuple(laplace))
+            roots.append(offset)
+            for side in ("left", "right"):
+                child = nodes[f"{side}_child"]
+                parts[side].append(np.where(child < 0, -1, child + offset))
+            parts["feature"].append(nodes["feature"])
+            parts["threshold"].append(nodes["threshold"])
+            parts["missing_left"].append(nodes["missing_go_to_left"].astype(bool))
+            parts["share"].append(share)
+            parts["laplace"].append((share * n + 1.0) / (n + 2.0))
+            offset += tree.node_count
+        flat = {k: np.ascontiguousarray(np.concatenate(v)) for k, v in parts.items()}
+        return cls(np.array(roots, dtype=np.int64), flat["left"].astype(np.int64), flat["right"].astype(np.int64),
+                   flat["feature"].astype(np.int64), flat["threshold"].astype(np.float64), flat["missing_left"],
+                   flat["share"].astype(np.float64), flat["laplace"].astype(np.float64))
 
     def shares(self, X: np.ndarray, laplace: bool = False) -> np.ndarray:
         """The class's probability per row of ``X`` (as ``predict_proba``; with ``laplace``
@@ -64,8 +88,26 @@ class CompiledTrees:
         if not np.isfinite(X).all():
             check_array(X, ensure_all_finite="allow-nan")
         X32 = np.ascontiguousarray(X, dtype=np.float32)  # the trees split float32 inputs
-        per_node = self.laplace_share if laplace else self.share
-        out = np.zeros(len(X32))
-        for tree, share in zip(self.trees, per_node):
-            out += share[tree.apply(X32)]
-        return out / len(self.trees)
+        return _forest_shares(X32, self.roots, self.left, self.right, self.feature, self.threshold, self.missing_left,
+                              self.laplace_share if laplace else self.share)
+
+
+@numba.njit(cache=True, nogil=True)
+def _forest_shares(X, roots, left, right, feature, threshold, missing_left, share):
+    """Per row: the mean over the trees of its leaf's share, the trees summed in order."""
+    out = np.empty(X.shape[0])
+    for i in range(X.shape[0]):
+        total = 0.0
+        for root in roots:
+            node = root
+            while left[node] != -1:
+                x = X[i, feature[node]]
+                if np.isnan(x):
+                    node = left[node] if missing_left[node] else right[node]
+                elif x <= threshold[node]:
+                    node = left[node]
+                else:
+                    node = right[node]
+            total += share[node]
+        out[i] = total / roots.shape[0]
+    return out
