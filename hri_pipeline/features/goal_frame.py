@@ -32,7 +32,8 @@ from typing import Sequence
 
 import numpy as np
 
-from hri_pipeline.features.base import Columns, gather, wrap_angle
+from hri_pipeline.features.base import Columns, gather
+from hri_pipeline.features.kernels import goal_frame_rows
 
 
 class GoalFrameFeatures:
@@ -76,54 +77,16 @@ class GoalFrameFeatures:
 
     def transform(self, columns: Columns) -> np.ndarray:
         gathered = gather(columns, self.required_parameters, "goal_frame")
-        x, y, phi, v, x_g, y_g, phi_g, v_g = gathered[:8]
-        c, s = np.cos(phi_g), np.sin(phi_g)
-        gx, gy = x_g - self.goal_offset_m * c, y_g - self.goal_offset_m * s
-        dx, dy = x - gx, y - gy
-        x_rel, y_rel = c * dx + s * dy, -s * dx + c * dy
-        phi_rel = wrap_angle(phi - phi_g)
-        sign = np.where(y_rel < 0.0, -1.0, 1.0) if self.mirror else np.ones_like(y_rel)
-        columns_out = [x_rel, y_rel * sign, phi_rel * sign, v, v_g]
-        if self.target_distance:
-            columns_out.append(np.hypot(x - x_g, y - y_g))
-        if self.obstacle:
-            ox, oy = gathered[8:]
-            columns_out += _obstacle_columns((x, y), (gx, gy), (ox, oy), (c, s), sign)
-            for d in self.via_m:
-                via = (gx - d * c, gy - d * s)
-                columns_out.append(np.minimum(_segment_distance((ox, oy), (x, y), via), _segment_distance((ox, oy), via, (gx, gy))))
-            if self.start_frame:
-                columns_out += _start_frame_columns((x, y, phi), (gx, gy), (ox, oy), sign)
-        return np.column_stack(columns_out)
+        start, goal = np.column_stack(gathered[:4]), np.column_stack(gathered[4:8])
+        obstacle = np.column_stack(gathered[8:]) if self.obstacle else np.empty((len(start), 0))
+        phi_g, phi = goal[:, 2], start[:, 2]
+        no_angles = np.empty(0)
+        return goal_frame_rows(
+            start, goal, np.cos(phi_g), np.sin(phi_g), np.cos(phi) if self.start_frame else no_angles,
+            np.sin(phi) if self.start_frame else no_angles, obstacle, self.goal_offset_m, self.mirror,
+            self.target_distance, np.array(self.via_m, dtype=float), self.start_frame, len(self.names),
+        )
 
 
 OBSTACLE_FEATURES = ("obs_x_rel", "obs_y_rel", "obs_dist_start", "obs_dist_goal", "obs_along", "obs_off")
 START_FRAME_FEATURES = ("obs_fwd_start", "obs_side_start", "goal_bearing_start")
-
-
-def _obstacle_columns(start, goal, obstacle, goal_axes, sign) -> list[np.ndarray]:
-    """The obstacle in the goal frame and relative to the straight start-goal line."""
-    (x, y), (gx, gy), (ox, oy), (c, s) = start, goal, obstacle, goal_axes
-    dx, dy = ox - gx, oy - gy
-    length = np.maximum(np.hypot(gx - x, gy - y), 1e-9)
-    ux, uy = (gx - x) / length, (gy - y) / length
-    along = ((ox - x) * ux + (oy - y) * uy) / length
-    off = np.abs(-(ox - x) * uy + (oy - y) * ux)
-    return [c * dx + s * dy, (-s * dx + c * dy) * sign, np.hypot(ox - x, oy - y), np.hypot(dx, dy), along, off]
-
-
-def _start_frame_columns(start, goal, obstacle, sign) -> list[np.ndarray]:
-    """The obstacle and the goal's bearing in the robot's frame at the start."""
-    (x, y, phi), (gx, gy), (ox, oy) = start, goal, obstacle
-    c, s = np.cos(phi), np.sin(phi)
-    dx, dy = ox - x, oy - y
-    bearing = wrap_angle(np.arctan2(gy - y, gx - x) - phi)
-    return [c * dx + s * dy, (-s * dx + c * dy) * sign, bearing * sign]
-
-
-def _segment_distance(point, a, b) -> np.ndarray:
-    """Distance from ``point`` to the segment a-b (all (x, y) arrays)."""
-    (px, py), (ax, ay), (bx, by) = point, a, b
-    vx, vy = bx - ax, by - ay
-    t = np.clip(((px - ax) * vx + (py - ay) * vy) / np.maximum(vx * vx + vy * vy, 1e-12), 0.0, 1.0)
-    return np.hypot(px - ax - t * vx, py - ay - t * vy)

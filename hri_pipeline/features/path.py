@@ -24,7 +24,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from hri_pipeline.features._path_kernels import segment_geometry
+from hri_pipeline.features.kernels import segment_geometry
 from hri_pipeline.features.base import Columns, gather
 
 PATH_FEATURES = (
