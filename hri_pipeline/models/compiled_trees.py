@@ -13,6 +13,7 @@ the same order, as ``predict_proba``: the probabilities are identical, not merel
 
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass
 from typing import Any
 
@@ -21,6 +22,12 @@ import numpy as np
 from sklearn.ensemble import ExtraTreesClassifier, RandomForestClassifier
 from sklearn.tree import DecisionTreeClassifier
 from sklearn.utils import check_array
+
+
+_KEPT: "weakref.WeakKeyDictionary[Any, dict[Any, tuple[tuple[Any, ...], CompiledTrees]]]" = weakref.WeakKeyDictionary()
+"""Per fitted model and label: the trees compiled and the compilation, reused while the model
+holds the same tree objects (a refit builds new ones, which are compiled anew); a refinement
+makes new checks of one model many times (each relaxation is one)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -45,7 +52,8 @@ class CompiledTrees:
     @classmethod
     def of(cls, model: Any, label: Any) -> "CompiledTrees | None":
         """The compiled trees of a fitted single-output tree or random / extra-trees forest
-        for the class ``label``; None for any other model (or if it never saw ``label``)."""
+        for the class ``label`` (compiled once per model and label while its trees are the
+        same); None for any other model (or if it never saw ``label``)."""
         if isinstance(model, DecisionTreeClassifier) and model.n_outputs_ == 1:
             estimators = [model]
         elif isinstance(model, (RandomForestClassifier, ExtraTreesClassifier)) and model.n_outputs_ == 1:
@@ -55,7 +63,16 @@ class CompiledTrees:
         classes = list(model.classes_)
         if label not in classes:
             return None
-        column = classes.index(label)
+        trees = tuple(e.tree_ for e in estimators)
+        kept = _KEPT.get(model, {}).get(label)
+        if kept is not None and len(kept[0]) == len(trees) and all(a is b for a, b in zip(kept[0], trees)):
+            return kept[1]
+        compiled = cls._compile(estimators, classes.index(label))
+        _KEPT.setdefault(model, {})[label] = (trees, compiled)
+        return compiled
+
+    @classmethod
+    def _compile(cls, estimators: list[Any], column: int) -> "CompiledTrees":
         parts: dict[str, list[np.ndarray]] = {k: [] for k in ("left", "right", "feature", "threshold", "missing_left", "share", "laplace")}
         roots, offset = [], 0
         for estimator in estimators:

@@ -65,3 +65,15 @@ def test_other_models_and_unseen_classes_are_not_compiled():
     X, y = noisy_border(100, 6)
     assert CompiledTrees.of(LogisticRegression().fit(X, y), True) is None
     assert CompiledTrees.of(DecisionTreeClassifier().fit(X, np.ones(len(X), dtype=bool)), False) is None
+
+
+def test_a_model_is_compiled_once_until_it_is_refit():
+    X, y = noisy_border(300, 7)
+    model = RandomForestClassifier(n_estimators=5, random_state=0).fit(X, y)
+    first = CompiledTrees.of(model, True)
+    assert CompiledTrees.of(model, True) is first and CompiledTrees.of(model, False) is not first
+    model.set_params(random_state=1).fit(*noisy_border(300, 8))  # refit in place: new trees
+    rows, _ = noisy_border(100, 9)
+    again = CompiledTrees.of(model, True)
+    assert again is not first
+    np.testing.assert_array_equal(again.shares(rows), model.predict_proba(rows)[:, list(model.classes_).index(True)])
