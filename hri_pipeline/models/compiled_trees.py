@@ -36,14 +36,13 @@ class CompiledTrees:
     ``predict_proba(X)[:, class]``."""
 
     roots: np.ndarray
-    """Per tree, the index of its root node in the flat arrays."""
-    left: np.ndarray
-    """Per node, its left child's flat index (-1: a leaf); ``right`` likewise."""
-    right: np.ndarray
-    feature: np.ndarray
-    threshold: np.ndarray
-    missing_left: np.ndarray
-    """Per node, whether a NaN input goes left (as the tree learned)."""
+    """Per tree, the index of its root node in the flat table."""
+    depths: np.ndarray
+    """Per tree, its depth: the steps from the root to its deepest leaf."""
+    nodes: np.ndarray
+    """Per node, one 16-byte record (``NODE``): its threshold rounded down to float32 (for a
+    float32 input x, x <= it exactly where x <= the float64 threshold), its children's flat
+    indices (a leaf's are its own), the feature it splits and whether a NaN goes left."""
     share: np.ndarray
     """Per node: the share of the class among the node's training weight."""
     laplace_share: np.ndarray
@@ -73,29 +72,33 @@ class CompiledTrees:
 
     @classmethod
     def _compile(cls, estimators: list[Any], column: int) -> "CompiledTrees":
-        parts: dict[str, list[np.ndarray]] = {k: [] for k in ("left", "right", "feature", "threshold", "missing_left", "share", "laplace")}
-        roots, offset = [], 0
+        nodes, shares, laplace, roots, depths, offset = [], [], [], [], [], 0
         for estimator in estimators:
             tree = estimator.tree_
-            nodes = tree.__getstate__()["nodes"]
+            state = tree.__getstate__()["nodes"]
             weights = tree.value[:, 0, :]
             total = weights.sum(axis=1)
             share = weights[:, column] / np.where(total == 0.0, 1.0, total)  # predict_proba's normaliser
             n = tree.n_node_samples
+            leaf = state["left_child"] < 0
+            here = offset + np.arange(tree.node_count)
+            record = np.zeros(tree.node_count, dtype=NODE)
+            record["threshold"] = np.where(leaf, np.float32(np.inf), _round_down_to_float32(state["threshold"]))
+            record["left"] = np.where(leaf, here, state["left_child"] + offset)
+            record["right"] = np.where(leaf, here, state["right_child"] + offset)
+            record["feature"] = np.where(leaf, 0, state["feature"])
+            record["missing_left"] = state["missing_go_to_left"]
             roots.append(offset)
-            for side in ("left", "right"):
-                child = nodes[f"{side}_child"]
-                parts[side].append(np.where(child < 0, -1, child + offset))
-            parts["feature"].append(nodes["feature"])
-            parts["threshold"].append(nodes["threshold"])
-            parts["missing_left"].append(nodes["missing_go_to_left"].astype(bool))
-            parts["share"].append(share)
-            parts["laplace"].append((share * n + 1.0) / (n + 2.0))
+            depths.append(tree.max_depth)
+            nodes.append(record)
+            shares.append(share)
+            laplace.append((share * n + 1.0) / (n + 2.0))
             offset += tree.node_count
-        flat = {k: np.ascontiguousarray(np.concatenate(v)) for k, v in parts.items()}
-        return cls(np.array(roots, dtype=np.int64), flat["left"].astype(np.int64), flat["right"].astype(np.int64),
-                   flat["feature"].astype(np.int64), flat["threshold"].astype(np.float64), flat["missing_left"],
-                   flat["share"].astype(np.float64), flat["laplace"].astype(np.float64))
+        if offset >= np.iinfo(np.int32).max or estimators[0].n_features_in_ > np.iinfo(np.int16).max:
+            raise ValueError(f"{offset} tree nodes or {estimators[0].n_features_in_} features do not fit the compiled table's "
+                             "32-bit node and 16-bit feature indices")
+        return cls(np.array(roots, dtype=np.int64), np.array(depths, dtype=np.int64), np.concatenate(nodes),
+                   np.concatenate(shares).astype(np.float64), np.concatenate(laplace).astype(np.float64))
 
     def shares(self, X: np.ndarray, laplace: bool = False) -> np.ndarray:
         """The class's probability per row of ``X`` (as ``predict_proba``; with ``laplace``
@@ -105,26 +108,37 @@ class CompiledTrees:
         if not np.isfinite(X).all():
             check_array(X, ensure_all_finite="allow-nan")
         X32 = np.ascontiguousarray(X, dtype=np.float32)  # the trees split float32 inputs
-        return _forest_shares(X32, self.roots, self.left, self.right, self.feature, self.threshold, self.missing_left,
-                              self.laplace_share if laplace else self.share)
+        return _forest_shares(X32, self.roots, self.depths, self.nodes, self.laplace_share if laplace else self.share)
+
+
+NODE = np.dtype([("threshold", np.float32), ("left", np.int32), ("right", np.int32), ("feature", np.int16),
+                 ("missing_left", np.uint8), ("pad", np.uint8)])
+
+
+def _round_down_to_float32(threshold: np.ndarray) -> np.ndarray:
+    """The largest float32 at most each float64 threshold."""
+    rounded = threshold.astype(np.float32)
+    above = rounded.astype(np.float64) > threshold
+    rounded[above] = np.nextafter(rounded[above], np.float32(-np.inf))
+    return rounded
 
 
 @numba.njit(cache=True, nogil=True)
-def _forest_shares(X, roots, left, right, feature, threshold, missing_left, share):
-    """Per row: the mean over the trees of its leaf's share, the trees summed in order."""
-    out = np.empty(X.shape[0])
-    for i in range(X.shape[0]):
-        total = 0.0
-        for root in roots:
-            node = root
-            while left[node] != -1:
-                x = X[i, feature[node]]
-                if np.isnan(x):
-                    node = left[node] if missing_left[node] else right[node]
-                elif x <= threshold[node]:
-                    node = left[node]
-                else:
-                    node = right[node]
-            total += share[node]
-        out[i] = total / roots.shape[0]
-    return out
+def _forest_shares(X, roots, depths, nodes, share):
+    """Per row: the mean over the trees of its leaf's share, each row's trees summed in order.
+    Tree by tree, all rows a level at a time without branches (a leaf is its own child), so that
+    the rows' independent steps overlap and a tree's upper nodes stay in the cache."""
+    n = X.shape[0]
+    total = np.zeros(n)
+    node = np.empty(n, dtype=np.int64)
+    for t in range(roots.shape[0]):
+        node[:] = roots[t]
+        for _ in range(depths[t]):
+            for i in range(n):
+                here = nodes[node[i]]
+                x = X[i, here.feature]
+                right = (x > here.threshold) | ((x != x) & (here.missing_left == 0))
+                node[i] = here.left + np.int64(right) * (here.right - here.left)
+        for i in range(n):
+            total[i] += share[node[i]]
+    return total / roots.shape[0]
