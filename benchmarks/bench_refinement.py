@@ -19,7 +19,8 @@ pass a copy, with ``collection.reuse=any``).
 Usage: ``python benchmarks/bench_refinement.py [--chains soccer,kitchen] [--episodes 10]
 [--baseline REV] [--store-soccer DIR] [--store-kitchen DIR] [--oracle-episodes N] [--profile]``
 (``--oracle-episodes N``: also the oracle's decisions at every point of its grid on the first N
-episodes, where most approaches are asserted and the subgoal's checks do most of the work.)
+episodes, where most approaches are asserted and the subgoal's checks do most of the work; only
+for a chain whose scenario declares an oracle: soccer.)
 """
 
 from __future__ import annotations
@@ -106,7 +107,7 @@ def build(code: Path, chain: str, seed: int, episodes: int, store: str | None, c
             models = setup.failure_checks(ctx, s, lambda trained: None)
         modes = setup.build_modes(ctx, s, models)
         jobs = []
-        if oracle_episodes:
+        if oracle_episodes and s.oracle.episodes:  # only a scenario that declares an oracle has its grid
             modes[oracle.ORACLE_MODE] = oracle.oracle_mode(modes[s.oracle.like])
             jobs = oracle.grid_jobs(tasks[:oracle_episodes], s.oracle.points_per_parameter, 1)
         optimizer = instantiate(setup.scenario_optimizer(ctx, s), _convert_="all")

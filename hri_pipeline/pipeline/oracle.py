@@ -12,12 +12,14 @@ luckiest noise, not the best parameters.)
 from __future__ import annotations
 
 import itertools
+import math
 from collections import defaultdict
 from dataclasses import replace
 from typing import Mapping, Sequence
 
 import numpy as np
 
+from hri_pipeline.pipeline.errors import ConfigError
 from hri_pipeline.pipeline.evaluation import EpisodeJob
 from hri_pipeline.pipeline.execution import ChainOutcome
 from hri_pipeline.pipeline.modes import Mode
@@ -32,12 +34,23 @@ def oracle_mode(like: Mode) -> Mode:
 
 
 DEFAULT_POINTS = 5
+MAX_GRID_EXECUTIONS = 200_000
+"""The largest grid ``grid_jobs`` lays out (soccer's: 30 episodes x 64 points x 2 streams = 3840);
+a grid over many free parameters grows as points ** parameters and would not fit in memory."""
 
 
 def grid_jobs(tasks: Sequence[EpisodeTask], points: int | Mapping[str, int], streams: int) -> list[EpisodeJob]:
     """Every grid combination of each task's free parameters, pinned, on noise streams
     1..``streams`` (``points``: per free parameter, or one number for all; an angle's range is
     a circle, so its grid leaves out the duplicate end)."""
+    sizes = {name: _count(name, points) for task in tasks for name in task.plan.free_names}
+    executions = streams * sum(math.prod(_count(n, points) for n in task.plan.free_names) for task in tasks)
+    if executions > MAX_GRID_EXECUTIONS:
+        raise ConfigError(
+            f"scenario.oracle: its grid would execute {executions:.3g} times (points per free parameter {sizes}, "
+            f"{len(tasks)} episodes x {streams} streams), more than {MAX_GRID_EXECUTIONS}; give fewer "
+            "oracle.points_per_parameter or oracle.episodes"
+        )
     jobs = []
     for task in tasks:
         low, high = task.plan.bounds
@@ -69,8 +82,12 @@ def chosen_jobs(tasks: Sequence[EpisodeTask], grid: Sequence[EpisodeJob],
     return jobs
 
 
+def _count(name: str, points: int | Mapping[str, int]) -> int:
+    return points if isinstance(points, int) else points.get(name, DEFAULT_POINTS)
+
+
 def _axis(name: str, low: float, high: float, points: int | Mapping[str, int]) -> np.ndarray:
-    n = points if isinstance(points, int) else points.get(name, DEFAULT_POINTS)
+    n = _count(name, points)
     if name.endswith("phi") and np.isclose(high - low, 2 * np.pi, atol=1e-3):
         return np.linspace(low, high, n, endpoint=False)
     return np.linspace(low, high, n)

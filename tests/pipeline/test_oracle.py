@@ -3,8 +3,10 @@
 from dataclasses import replace
 
 import numpy as np
+import pytest
 
 from hri_pipeline.executors import LocalExecutor
+from hri_pipeline.pipeline.errors import ConfigError
 from hri_pipeline.pipeline.evaluation import EpisodeJob, run_parallel
 from hri_pipeline.pipeline.execution import ChainOutcome, StepRecord
 from hri_pipeline.pipeline.oracle import ORACLE_MODE, chosen_jobs, grid_jobs, oracle_mode
@@ -30,6 +32,12 @@ def test_grid_pins_every_point_on_every_selection_stream_but_the_episodes_own():
         points = {tuple(j.pinned.values()) for j in jobs if j.episode == task.episode}
         assert len(points) == 3 ** len(task.plan.free_names)
         assert all(np.all(low <= p) and np.all(np.asarray(p) <= high) for p in points)
+
+
+def test_a_grid_too_large_to_lay_out_is_a_config_error_naming_its_size():
+    many = [EpisodeTask(i, LETTERS[1]) for i in range(3)]  # U: two free parameters
+    with pytest.raises(ConfigError, match=r"scenario\.oracle: its grid would execute 6e\+06 times .* 3 episodes x 2 streams"):
+        grid_jobs(many, 1000, streams=2)
 
 
 def test_choice_prefers_the_point_that_always_succeeds_then_the_fastest_on_average():
