@@ -29,6 +29,9 @@ from hri_pipeline.tracking.store import check_store, store_lock
 
 DATASET_KEY_TAG = "hri.dataset_key"
 MODEL_KEY_TAG = "hri.model_key"
+REUSED_FROM_TAG = "hri.reused_from"
+"""``hri.reused_from.<registered model>``: the run that trained a model this run reused (where
+that model's figures are)."""
 CONFIG_KEY_TAG = {"dataset": "hri.dataset_config_key", "model": "hri.model_config_key"}
 """The hash of the configuration alone (a key also covers the code)."""
 CODE_TAG = {"dataset": "hri.dataset_code", "model": "hri.model_code"}
@@ -160,6 +163,11 @@ class Tracker:
         return self.client.search_runs([self._experiment_id], filter_string=f"tags.`mlflow.parentRunId` = '{run_id}'",
                                        order_by=["attributes.start_time ASC"])
 
+    def reused_model_runs(self, run_id: str) -> list[str]:
+        """The runs that trained the models ``run_id`` reused (its ``hri.reused_from.*`` tags)."""
+        tags = self.client.get_run(run_id).data.tags
+        return sorted({v for t, v in tags.items() if t.startswith(f"{REUSED_FROM_TAG}.")})
+
     def artifact_paths(self, run_id: str, folder: str) -> list[str]:
         """The artifact files of ``run_id`` directly in ``folder``."""
         return [f.path for f in self.client.list_artifacts(run_id, folder) if not f.is_dir]
@@ -263,7 +271,8 @@ class Tracker:
         self, registered_name: str, key: str | None = None, config_key: str | None = None
     ) -> tuple[Any, str, dict[str, float]] | None:
         """Load the newest registered version of ``registered_name`` tagged with ``key`` (or
-        with ``config_key``, whatever its code), with the metrics of the run that trained it."""
+        with ``config_key``, whatever its code), with the metrics of the run that trained it; the
+        active run is tagged ``hri.reused_from.<registered_name>`` with that run."""
         import mlflow.sklearn
 
         newest = self._model_version(registered_name, key, config_key)
@@ -271,6 +280,8 @@ class Tracker:
             return None
         model = mlflow.sklearn.load_model(f"models:/{registered_name}/{newest.version}")
         metrics = dict(self.client.get_run(newest.run_id).data.metrics) if newest.run_id else {}
+        if newest.run_id and mlflow.active_run() is not None:
+            mlflow.set_tag(f"{REUSED_FROM_TAG}.{registered_name}", newest.run_id)
         return model, str(newest.version), metrics
 
     def model_code(self, registered_name: str, config_key: str) -> dict[str, str] | None:

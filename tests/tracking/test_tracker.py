@@ -33,6 +33,10 @@ def test_dataset_and_model_are_found_again_by_key(tmp_path):
     assert tracker.find_model("robot-goto_pose-duration", "other") is None
     assert tracker.find_model("no-such-model", "mkey") is None
     assert not (tmp_path / "mlruns").exists()
+    trainer = tracker.client.get_model_version("robot-goto_pose-duration", version).run_id
+    with tracker.run("reuser") as reuser:  # a later run that reuses the model knows where it was trained
+        tracker.find_model("robot-goto_pose-duration", "mkey")
+    assert tracker.reused_model_runs(reuser) == [trainer]
 
 
 def test_second_tracker_in_one_process_uses_its_own_uri(tmp_path):

@@ -51,17 +51,18 @@ def collect_runs(ctx: RunContext, s: ReportScenario, inherit: Sequence[str]) -> 
 
 def copy_figures(ctx: RunContext, figures: Sequence[ReportFigure], runs: Mapping[str, Sequence[EvaluationRun]],
                  folder: Path) -> dict[str, str]:
-    """Each figure from the first seed's run of its evaluation (or a run nested in it), copied
-    into ``folder``; label -> file name."""
+    """Each figure from the first seed's run of its evaluation (or a run nested in it, or the run
+    that trained a model one of them reused), copied into ``folder``; label -> file name."""
     out = {}
     for figure in figures:
         run_id = runs[figure.evaluation][0].run_id
         folder_of = figure.artifact.rpartition("/")[0]
-        holders = [run_id, *(r.info.run_id for r in ctx.tracker.child_runs(run_id))]
+        nested = [run_id, *(r.info.run_id for r in ctx.tracker.child_runs(run_id))]
+        holders = nested + [r for h in nested for r in ctx.tracker.reused_model_runs(h) if r not in nested]
         holder = next((h for h in holders if figure.artifact in ctx.tracker.artifact_paths(h, folder_of)), None)
         if holder is None:
             raise ConfigError(f"report figure {figure.label!r}: no artifact {figure.artifact!r} in run {run_id} of "
-                              f"{figure.evaluation} or its nested runs")
+                              f"{figure.evaluation}, its nested runs or the runs that trained the models they reused")
         name = re.sub(r"[^a-z0-9]+", "_", figure.label.lower()).strip("_") + Path(figure.artifact).suffix
         with tempfile.TemporaryDirectory() as scratch:
             shutil.copyfile(ctx.tracker.download_artifact(holder, figure.artifact, scratch), folder / name)
