@@ -67,11 +67,16 @@ def _blocked(ax, ay, bx, by, clear, low, high) -> bool:
 
 
 @_jit
+def _axis_gaps(px, py, low, high, t):
+    """How far the point lies outside table ``t`` along x and along y (0 within its extent)."""
+    return max(max(low[t, 0] - px, px - high[t, 0]), 0.0), max(max(low[t, 1] - py, py - high[t, 1]), 0.0)
+
+
+@_jit
 def _gap(px, py, low, high, t) -> float:
     """The Chebyshev (L-infinity) distance from the point to table ``t``: the largest gap for
     which the point is not inside the table grown by it on every side (0 inside)."""
-    gx = max(max(low[t, 0] - px, px - high[t, 0]), 0.0)
-    gy = max(max(low[t, 1] - py, py - high[t, 1]), 0.0)
+    gx, gy = _axis_gaps(px, py, low, high, t)
     return max(gx, gy)
 
 
@@ -87,8 +92,7 @@ def _own_clearance(px, py, low, high, clearance, out) -> None:
 def _touches(px, py, low, high, body_radius) -> bool:
     """Whether a base centred at the point touches a table (``geometry.point_box_distance``)."""
     for t in range(low.shape[0]):
-        gx = max(max(low[t, 0] - px, px - high[t, 0]), 0.0)
-        gy = max(max(low[t, 1] - py, py - high[t, 1]), 0.0)
+        gx, gy = _axis_gaps(px, py, low, high, t)
         if math.hypot(gx, gy) < body_radius:
             return True
     return False

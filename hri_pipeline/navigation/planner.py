@@ -162,7 +162,7 @@ class PathPlanner:
         limit = np.array((self.room_length_m, self.room_width_m)) / 2.0 - self.wall_clearance_m
         vertices, counts, found, approach = kernels.plan_rows(
             start, np.ascontiguousarray(goal[:, :2]), np.cos(goal[:, 2]), np.sin(goal[:, 2]), which,
-            np.ascontiguousarray(low), np.ascontiguousarray(high), self.layouts_ok(layouts), corners, corner_ok,
+            low, high, self.layouts_ok(layouts), corners, corner_ok,
             distance, walks, np.array(self.approach_m), self.clearance_m, self.body_radius_m,
             float(limit[0]), float(limit[1]),
         )
@@ -190,7 +190,7 @@ class PathPlanner:
     def _corner_graphs(self, layouts: np.ndarray) -> tuple[np.ndarray, ...]:
         """``_corner_graph`` of ``(u, k, 2)`` distinct layouts (one: kept for the next call)."""
         if len(layouts) == 1:
-            return self._layout_graph(np.ascontiguousarray(layouts).tobytes())
+            return self._layout_graph(layouts.tobytes())
         graphs = tuple(np.ascontiguousarray(part) for part in self._corner_graph(layouts))
         for part in graphs:
             part.flags.writeable = False  # as the kept ones: one compiled variant of the kernel
