@@ -1,7 +1,11 @@
 # Approach the ball, then dribble it to a target (paper Fig. 1, Sec. IV-A, Table III soccer).
 # The plan (approachball pos1 pos2) (dribbleball pos2 pos3) leaves the angle of approach and
 # the speed at the ball free (Fig. 8). Both modes assert a subgoal before an approach that no
-# choice lets pass; greedy optimises each action alone, refined the current and the next.
+# choice lets pass; greedy optimises each action alone, refined the current and the next, and
+# never runs a step whose priced failure risk exceeds greedy's choice of it by more than 0.5 s
+# (1 point of collision probability at the guard's 50 s; development block: episodes 3000-3999
+# of seeds 0 and 2, where refined collided in 5 and 5 episodes more than greedy without the
+# bound, 1 and 2 with it, at 7.48 -> 6.89 % and 7.59 -> 7.10 % paired improvement).
 name: soccer_approach_dribble
 kind: execution
 robots: [pioneer]
@@ -32,7 +36,7 @@ task:
 episodes: 100
 modes:
   greedy: {parameters: greedy, assertion: approach, failures: priced}
-  refined: {parameters: refined, assertion: approach, failures: priced}
+  refined: {parameters: refined, assertion: approach, failures: priced, risk_over_greedy_s: 0.5}
 baseline: greedy
 retry_penalty_s: 20.0          # a failed episode is tried again: about one more approach-and-dribble
 models:                        # approach_ball is goto_pose towards the pose behind the ball

@@ -174,7 +174,7 @@ def build_modes(ctx: RunContext, s: ExecutionScenario, models: Mapping[str, Trai
         priced = m.failures == "priced"
         checks = {skill: _guard(models, c, priced) for skill, c in s.checks.items()}
         assertion = _assertion(ctx, s.assertions[m.assertion], models, priced) if m.assertion else None
-        modes[name] = Mode(name, m.parameters, checks, assertion, m.value)
+        modes[name] = Mode(name, m.parameters, checks, assertion, m.value, m.risk_over_greedy_s)
     return modes
 
 

@@ -22,7 +22,9 @@ from typing import Any, Callable, Mapping
 import numpy as np
 
 from hri_pipeline.pipeline.assertion import ExecutionPlan, SubgoalSpec
-from hri_pipeline.pipeline.refinement import AllChecks, Predictor, Refinement, Validity, passes, refine_step, window
+from hri_pipeline.pipeline.refinement import (
+    AllChecks, Predictor, Refinement, Validity, no_riskier_than_greedy, passes, refine_step, window,
+)
 from hri_pipeline.planning import InstantiatedPlan
 
 Observe = Callable[[str], Mapping[str, float]]
@@ -49,13 +51,16 @@ class Mode:
     """A named way of executing plans: ``parameters`` is ``fixed`` (the task's free parameters
     at ``value``, clipped into their ranges; asserted subgoals are refined as in ``refined``),
     ``greedy``, ``refined`` or ``chain``; ``checks`` are the failure checks by skill (priced or
-    not, as the mode says)."""
+    not, as the mode says). With ``risk_over_greedy_s`` a checked step is never run with a
+    choice whose expected failure cost exceeds the greedy choice's by more than that
+    (``refinement.no_riskier_than_greedy``; None: no such bound)."""
 
     name: str
     parameters: str
     checks: Mapping[str, Validity] = field(default_factory=dict)
     assertion: Assertion | None = None
     value: float = 0.0
+    risk_over_greedy_s: float | None = None
 
     @property
     def window_kind(self) -> str:
@@ -94,8 +99,13 @@ class Mode:
         def refine(current: ExecutionPlan, relax: bool) -> Refinement:
             start = observe(current.plan.steps[step].skill)
             steps = window(self.window_kind, step, current.inserted)
-            return refine_step(current.plan, predictors, step, steps, optimizer, rng, pinned, start,
-                               self.step_checks(current), relax)
+            checks = self.step_checks(current)
+            choice = refine_step(current.plan, predictors, step, steps, optimizer, rng, pinned, start, checks, relax)
+            greedy_steps = window("greedy", step, current.inserted)
+            if self.risk_over_greedy_s is None or not choice.valid or checks[step] is None or steps == greedy_steps:
+                return choice
+            return no_riskier_than_greedy(current.plan, predictors, step, greedy_steps, optimizer, rng, pinned, start,
+                                          checks, relax, choice, self.risk_over_greedy_s)
 
         def passing(current: ExecutionPlan, choice: Refinement) -> bool:
             if choice.result is not None:

@@ -337,12 +337,68 @@ def refine_step(
     return Refinement(step, steps, values, objective.per_step(values[None, :])[0], wall, result, relaxations)
 
 
+def no_riskier_than_greedy(
+    plan: InstantiatedPlan,
+    predictors: Mapping[str, Predictor],
+    step: int,
+    greedy_steps: tuple[int, ...],
+    optimizer: Any,
+    rng: np.random.Generator,
+    fixed: Mapping[str, float],
+    start_override: Mapping[str, float],
+    checks: tuple[Validity | None, ...],
+    relax: bool,
+    choice: Refinement,
+    tolerance_s: float = 0.0,
+) -> Refinement:
+    """``choice`` (refined over a wider window) if its step's expected failure cost exceeds the
+    greedy choice's (window ``greedy_steps``) by at most ``tolerance_s``, else the best choice
+    over the same window that does not, else the greedy choice: refinement does not buy speed
+    with a likelier failure."""
+    greedy = refine_step(plan, predictors, step, greedy_steps, optimizer, rng, fixed, start_override, checks, relax)
+    if not greedy.valid:
+        return choice
+    risk = lambda r: assessed_step(plan, predictors, step, r.values, start_override, checks)[1]  # noqa: E731
+    limit_s = risk(greedy) + tolerance_s
+    if risk(choice) <= limit_s + 1e-9:
+        return replace(choice, wall_time_s=choice.wall_time_s + greedy.wall_time_s)
+    capped = tuple(NoRiskierThan(c, limit_s) if k == step and c is not None else c for k, c in enumerate(checks))
+    safer = refine_step(plan, predictors, step, choice.steps, optimizer, rng, fixed, start_override, capped, relax=False)
+    pick = safer if safer.valid else greedy
+    return replace(pick, wall_time_s=choice.wall_time_s + greedy.wall_time_s + safer.wall_time_s,
+                   relaxations=max(choice.relaxations, pick.relaxations))
+
+
+def assessed_step(plan: InstantiatedPlan, predictors: Mapping[str, Predictor], step: int, values: np.ndarray,
+                  start_override: Mapping[str, float], checks: tuple[Validity | None, ...]) -> tuple[bool, float]:
+    """Whether the step's failure check accepts ``values`` from the observed start, and the
+    seconds its failure is expected to cost there (True, 0 for a step without a check)."""
+    check = checks[step] if checks else None
+    if check is None:
+        return True, 0.0
+    columns = ChainObjective(plan, predictors, (), {step: dict(start_override)}).step_columns(values[None, :])[step]
+    passed, cost_s = assessed(check, columns)
+    return bool(passed[0]), float(cost_s[0])
+
+
 def passes(plan: InstantiatedPlan, predictors: Mapping[str, Predictor], step: int, values: np.ndarray,
            start_override: Mapping[str, float], checks: tuple[Validity | None, ...]) -> bool:
     """Whether the step's failure check accepts ``values`` from the observed start (a step with
     nothing left to choose that is predicted to fail is one to assert a subgoal before)."""
-    check = checks[step] if checks else None
-    if check is None:
-        return True
-    columns = ChainObjective(plan, predictors, (), {step: dict(start_override)}).step_columns(values[None, :])[step]
-    return bool(assessed(check, columns)[0][0])
+    return assessed_step(plan, predictors, step, values, start_override, checks)[0]
+
+
+@dataclass(frozen=True)
+class NoRiskierThan:
+    """A check that also rejects the rows whose expected failure cost exceeds ``limit_s`` (a
+    refined choice may be no riskier than the greedy one); it is not relaxed."""
+
+    check: Validity
+    limit_s: float
+
+    def __call__(self, columns: Mapping[str, np.ndarray]) -> np.ndarray:
+        return self.assess(columns)[0]
+
+    def assess(self, columns: Mapping[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+        passed, cost_s = assessed(self.check, columns)
+        return passed & (cost_s <= self.limit_s + 1e-9), cost_s

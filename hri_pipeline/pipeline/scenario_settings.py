@@ -182,12 +182,15 @@ class ModeSettings:
     action optimised alone), ``refined`` (this action and the next) or ``chain`` (all
     remaining). ``assertion``: the name of an ``assertions`` entry, or None. ``failures``:
     ``hard`` (failure checks mark INVALID choices) or ``priced`` (also add (1 - p) x the
-    check's ``failure_cost_s`` to the objective)."""
+    check's ``failure_cost_s`` to the objective). ``risk_over_greedy_s``: a checked step is
+    never run with a choice whose priced failure risk (s) exceeds the greedy choice's by more
+    than this (None: unbounded; 0: no riskier than greedy)."""
 
     parameters: Literal["fixed", "greedy", "refined", "chain"]
     assertion: str | None = None
     failures: Literal["hard", "priced"] = "priced"
     value: float = 0.0
+    risk_over_greedy_s: float | None = bounded(NON_NEGATIVE, None)
     objective: Mapping[str, float] | None = bounded(NON_NEGATIVE, None)
     """Weights of the criteria refinement minimises (None: the scenario's ``objective``)."""
 

@@ -101,6 +101,7 @@ def test_an_action_may_name_its_own_failure_classifier():
     ("scenario.modes.with_assertion.assertion=approch", "assertion 'approch' is not one of the assertions"),
     ("scenario.modes.with_assertion.parameters=lazy", "scenario.modes.with_assertion.parameters must be one of"),
     ("scenario.baseline=greedy", "baseline 'greedy' is not one of the modes"),
+    ("+scenario.modes.with_assertion.risk_over_greedy_s=-0.1", "scenario.modes.with_assertion.risk_over_greedy_s must be >= 0"),
     ("scenario.retry_penalty_s=0", "scenario.retry_penalty_s must be > 0.0"),
 ])
 def test_bad_scenario_settings_are_named(override, message):

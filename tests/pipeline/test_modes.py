@@ -107,3 +107,41 @@ def test_no_choice_passing_even_relaxed_is_not_valid():
     never = Mode("m", "greedy", {"approach_ball": lambda c: np.zeros(len(c["x"]), dtype=bool)})
     _, choice = choose(never, plan)
     assert not choice.valid
+
+
+class RiskGrowsWithHeading:
+    """Stand-in priced check: every heading passes, a failure is expected to cost |phi_g| s."""
+
+    def __call__(self, c):
+        return self.assess(c)[0]
+
+    def assess(self, c):
+        phi = np.asarray(c["phi_g"], dtype=float)
+        return np.ones(len(phi), dtype=bool), np.abs(phi)
+
+
+def approach_then_dribble() -> InstantiatedPlan:
+    """The approach's heading ``b.phi`` is the dribble's start heading; the dribble is fastest from 1 rad."""
+    approach = InstantiatedStep(0, "approach_ball", "approachball", ("a", "b"),
+                                tuple(StepParameter(p, free="b.phi") if p == "phi_g" else StepParameter(p, value=0.0) for p in POSE))
+    dribble = InstantiatedStep(1, "dribble_ball", "dribbleball", ("b", "c"),
+                               tuple(StepParameter(p, free="b.phi") if p == "phi" else StepParameter(p, value=0.0) for p in POSE))
+    return InstantiatedPlan((approach, dribble), (FreeParameter("b.phi", -1.5, 1.5),))
+
+
+def test_no_riskier_than_greedy_keeps_refinement_from_buying_speed_with_risk():
+    plan = approach_then_dribble()
+    predictors = {"approach_ball": lambda c: np.ones(len(c["x"])),
+                  "dribble_ball": lambda c: 5.0 * np.abs(np.asarray(c["phi"]) - 1.0)}
+    checks = {"approach_ball": RiskGrowsWithHeading()}
+
+    def chosen(m: Mode) -> float:
+        _, choice = m.choose(ExecutionPlan.of(plan), 0, predictors, GridOptimizer(points_per_dim=5), np.random.default_rng(0),
+                             {}, lambda skill: {p: 0.0 for p in POSE[:4]})
+        assert choice.valid
+        return float(choice.values[0])
+
+    assert chosen(Mode("greedy", "greedy", checks)) == pytest.approx(0.0)  # the approach alone: the safest heading
+    assert chosen(Mode("refined", "refined", checks)) == pytest.approx(0.75)  # 4 s faster dribble for 0.75 s of risk
+    assert chosen(Mode("safe", "refined", checks, risk_over_greedy_s=0.0)) == pytest.approx(0.0)
+    assert chosen(Mode("tolerant", "refined", checks, risk_over_greedy_s=0.8)) == pytest.approx(0.75)
