@@ -101,8 +101,10 @@ class Mode:
             steps = window(self.window_kind, step, current.inserted)
             checks = self.step_checks(current)
             choice = refine_step(current.plan, predictors, step, steps, optimizer, rng, pinned, start, checks, relax)
+            if self.risk_over_greedy_s is None or not choice.valid or checks[step] is None:
+                return choice
             greedy_steps = window("greedy", step, current.inserted)
-            if self.risk_over_greedy_s is None or not choice.valid or checks[step] is None or steps == greedy_steps:
+            if steps == greedy_steps:
                 return choice
             return no_riskier_than_greedy(current.plan, predictors, step, greedy_steps, optimizer, rng, pinned, start,
                                           checks, relax, choice, self.risk_over_greedy_s)

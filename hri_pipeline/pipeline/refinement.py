@@ -337,6 +337,10 @@ def refine_step(
     return Refinement(step, steps, values, objective.per_step(values[None, :])[0], wall, result, relaxations)
 
 
+RISK_ROUNDING_S = 1e-9
+"""Risks this close count as equal (the same risk computed in another order)."""
+
+
 def no_riskier_than_greedy(
     plan: InstantiatedPlan,
     predictors: Mapping[str, Predictor],
@@ -360,7 +364,7 @@ def no_riskier_than_greedy(
         return choice
     risk = lambda r: assessed_step(plan, predictors, step, r.values, start_override, checks)[1]  # noqa: E731
     limit_s = risk(greedy) + tolerance_s
-    if risk(choice) <= limit_s + 1e-9:
+    if risk(choice) <= limit_s + RISK_ROUNDING_S:
         return replace(choice, wall_time_s=choice.wall_time_s + greedy.wall_time_s)
     capped = tuple(NoRiskierThan(c, limit_s) if k == step and c is not None else c for k, c in enumerate(checks))
     safer = refine_step(plan, predictors, step, choice.steps, optimizer, rng, fixed, start_override, capped, relax=False)
@@ -401,4 +405,4 @@ class NoRiskierThan:
 
     def assess(self, columns: Mapping[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
         passed, cost_s = assessed(self.check, columns)
-        return passed & (cost_s <= self.limit_s + 1e-9), cost_s
+        return passed & (cost_s <= self.limit_s + RISK_ROUNDING_S), cost_s
