@@ -7,6 +7,12 @@ succeeded most often, and then was fastest on average, is the oracle's choice; i
 once more on the episode's own noise stream, as every mode is, and that execution is the
 oracle's time. (The fastest of many noisy executions would be biased low: it picks the
 luckiest noise, not the best parameters.)
+
+The oracle may pick a point that its mode would never run: one its failure model rates likelier
+to fail than the mode's risk policy allows (it succeeded on the few selection streams). So the
+same grid also gives the oracle *within the policy*: the best of the points the mode's own
+checks and risk bound admit at the first step (``admitted_points``), what a mode with perfect
+duration knowledge but the same caution could gain.
 """
 
 from __future__ import annotations
@@ -15,14 +21,18 @@ import itertools
 import math
 from collections import defaultdict
 from dataclasses import replace
-from typing import Mapping, Sequence
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 
+from hri_pipeline.pipeline.assertion import ExecutionPlan
 from hri_pipeline.pipeline.errors import ConfigError
 from hri_pipeline.pipeline.evaluation import EpisodeJob
 from hri_pipeline.pipeline.execution import ChainOutcome
 from hri_pipeline.pipeline.modes import Mode
+from hri_pipeline.pipeline.refinement import (
+    RISK_ROUNDING_S, ChainObjective, Predictor, assessed, assessed_step, refine_step, window,
+)
 from hri_pipeline.pipeline.tasks import EpisodeTask
 
 ORACLE_MODE = "oracle"
@@ -80,6 +90,34 @@ def chosen_jobs(tasks: Sequence[EpisodeTask], grid: Sequence[EpisodeJob],
         best = max(points, key=lambda point: score(points[point]))
         jobs.append(EpisodeJob(task.episode, task.plan, ORACLE_MODE, dict(best), task.setup, task.belief))
     return jobs
+
+
+def admitted_points(task: EpisodeTask, points: Sequence[Mapping[str, float]], mode: Mode,
+                    predictors: Mapping[str, Predictor], optimizer: Any, rng: np.random.Generator) -> np.ndarray:
+    """Which grid ``points`` (values of all the task's free parameters) ``mode`` could run at the
+    task's first step, as it decides there (``Mode.choose``): if any point passes the step's
+    failure check, only passing points (it asserts a subgoal only where none passes); with
+    ``risk_over_greedy_s``, only those whose priced risk exceeds that of greedy's choice
+    (``rng``: its optimiser's draws) by at most the bound, or the least risky passing ones when
+    none does. All points when the step has no check or none passes."""
+    plan = ExecutionPlan.of(task.plan)
+    checks = mode.step_checks(plan)
+    everything = np.ones(len(points), dtype=bool)
+    if not points or checks[0] is None:
+        return everything
+    X = np.array([[point[name] for name in task.plan.free_names] for point in points], dtype=float)
+    passed, risk_s = assessed(checks[0], ChainObjective(task.plan, predictors, ()).step_columns(X)[0])
+    if not passed.any():
+        return everything
+    if mode.risk_over_greedy_s is None:
+        return passed
+    greedy = refine_step(task.plan, predictors, 0, window("greedy", 0, plan.inserted), optimizer, rng, {}, None,
+                         checks, relax=False)
+    if not greedy.valid:
+        return passed
+    limit_s = assessed_step(task.plan, predictors, 0, greedy.values, {}, checks)[1] + mode.risk_over_greedy_s
+    limit_s = max(limit_s, float(risk_s[passed].min()))
+    return passed & (risk_s <= limit_s + RISK_ROUNDING_S)
 
 
 def _count(name: str, points: int | Mapping[str, int]) -> int:

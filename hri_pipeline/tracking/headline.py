@@ -33,6 +33,10 @@ HEADLINE_METRICS: tuple[str, ...] = (
     "oracle/share_of_gain",
     "oracle/share_low",
     "oracle/share_high",
+    # the oracle within the mode's risk policy (the grid points its checks and risk bound admit)
+    "oracle/policy_share_of_gain",
+    "oracle/policy_share_low",
+    "oracle/policy_share_high",
     # Table II: the failure models' held-out accuracy
     "failure/*.accuracy",
     # active_learning: the n at which random and active collection reach Table I's relative MAE

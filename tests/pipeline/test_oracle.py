@@ -6,13 +6,16 @@ import numpy as np
 import pytest
 
 from hri_pipeline.executors import LocalExecutor
+from hri_pipeline.optimization import GridOptimizer
 from hri_pipeline.pipeline.errors import ConfigError
 from hri_pipeline.pipeline.evaluation import EpisodeJob, run_parallel
 from hri_pipeline.pipeline.execution import ChainOutcome, StepRecord
-from hri_pipeline.pipeline.oracle import ORACLE_MODE, chosen_jobs, grid_jobs, oracle_mode
+from hri_pipeline.pipeline.modes import Mode
+from hri_pipeline.pipeline.oracle import ORACLE_MODE, admitted_points, chosen_jobs, grid_jobs, oracle_mode
 from hri_pipeline.pipeline.tasks import EpisodeTask
 
 from .test_evaluation import LETTERS, SETUP
+from .test_modes import RiskGrowsWithHeading, approach_then_dribble
 
 TASKS = [EpisodeTask(i, plan) for i, plan in enumerate(LETTERS)]
 
@@ -65,3 +68,24 @@ def test_the_oracle_choice_on_the_arm_is_faster_than_stopping_at_every_waypoint(
         assert o.duration_s < 0.95 * b.duration_s
     again = run_parallel(setup, chosen, LocalExecutor(2), "oracle", False, batch=1)
     assert [o.duration_s for _, _, o in again] == [o.duration_s for _, _, o in oracle]
+
+
+def test_the_oracle_within_the_policy_keeps_the_points_the_modes_checks_and_risk_bound_admit():
+    task = EpisodeTask(0, approach_then_dribble())  # b.phi in [-1.5, 1.5]; a failure costs |b.phi| s
+    points = [{"b.phi": v} for v in (-1.5, -0.75, 0.0, 0.75, 1.5)]
+    predictors = {"approach_ball": lambda c: np.ones(len(c["x"])), "dribble_ball": lambda c: np.zeros(len(c["x"]))}
+
+    def admitted(mode: Mode) -> list[float]:
+        mask = admitted_points(task, points, mode, predictors, GridOptimizer(points_per_dim=5), np.random.default_rng(0))
+        return [p["b.phi"] for p, ok in zip(points, mask) if ok]
+
+    risky = {"approach_ball": RiskGrowsWithHeading()}
+    assert admitted(Mode("r", "refined", risky)) == [-1.5, -0.75, 0.0, 0.75, 1.5]  # risk is priced, not bounded
+    # greedy's choice is the safest heading (risk 0): within 0.8 s of it lie |b.phi| <= 0.8
+    assert admitted(Mode("r", "refined", risky, risk_over_greedy_s=0.8)) == [-0.75, 0.0, 0.75]
+    assert admitted(Mode("r", "refined", risky, risk_over_greedy_s=0.0)) == [0.0]
+    only_left = {"approach_ball": lambda c: np.asarray(c["phi_g"]) < 0.5}
+    assert admitted(Mode("r", "refined", only_left)) == [-1.5, -0.75, 0.0]  # it asserts no subgoal while one passes
+    never = {"approach_ball": lambda c: np.zeros(len(c["x"]), dtype=bool)}
+    assert admitted(Mode("r", "refined", never)) == [-1.5, -0.75, 0.0, 0.75, 1.5]  # a subgoal before every point
+    assert admitted(Mode("r", "refined")) == [-1.5, -0.75, 0.0, 0.75, 1.5]

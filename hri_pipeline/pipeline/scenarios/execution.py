@@ -16,6 +16,7 @@ from typing import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
+from hydra.utils import instantiate
 
 from hri_pipeline.pipeline import execution_plots
 from hri_pipeline.pipeline.comparison import ModeComparison, compare_modes, oracle_share
@@ -37,7 +38,7 @@ from hri_pipeline.pipeline.execution_setup import (
 from hri_pipeline.pipeline.failure_models import TrainedClassifier
 from hri_pipeline.pipeline.online import run_online
 from hri_pipeline.pipeline.online_report import report_online
-from hri_pipeline.pipeline.oracle import ORACLE_MODE, chosen_jobs, grid_jobs, oracle_mode
+from hri_pipeline.pipeline.oracle import ORACLE_MODE, admitted_points, chosen_jobs, grid_jobs, oracle_mode
 from hri_pipeline.pipeline.planning_stage import run_plan_stage
 from hri_pipeline.pipeline.refinement import Predictor
 from hri_pipeline.pipeline.scenario_settings import ExecutionScenario
@@ -172,7 +173,8 @@ def _table_iii_row(scenario: str, c: ModeComparison, paper: dict) -> dict[str, o
 def _oracle(ctx: RunContext, s: ExecutionScenario, setups: Mapping[int, ExecutionSetup], tasks: Sequence[EpisodeTask],
             table: pd.DataFrame) -> None:
     """The oracle's time per episode, and the share of its gain that ``oracle.like`` achieves
-    (``setups``: each episode's setup, whose models refine the oracle's asserted subgoals)."""
+    (``setups``: each episode's setup, whose models refine the oracle's asserted subgoals);
+    the same for the oracle within ``like``'s risk policy (``oracle.admitted_points``)."""
     points = s.oracle.points_per_parameter
     unknown = sorted(set(points) - set(tasks[0].plan.free_names)) if isinstance(points, Mapping) else []
     if unknown:
@@ -180,31 +182,57 @@ def _oracle(ctx: RunContext, s: ExecutionScenario, setups: Mapping[int, Executio
                           f"({list(tasks[0].plan.free_names)})")
     grid = grid_jobs(tasks, points, s.oracle.selection_streams)
     searched = run_with_setups(setups, grid, ctx.executor, "oracle (grid in simulation)", ctx.show_progress)
-    chosen = chosen_jobs(tasks, grid, searched)
-    outcomes = {e: o for e, _, o in run_with_setups(setups, chosen, ctx.executor, "oracle (its choice, episode noise)", False)}
+    admitted = _admitted(ctx, setups, tasks, grid)
+    kept = [(job, result) for job, result, ok in zip(grid, searched, admitted) if ok]
+    choices = {"": chosen_jobs(tasks, grid, searched),
+               "policy_": chosen_jobs(tasks, [job for job, _ in kept], [result for _, result in kept])}
+    unique = list({(job.episode, tuple(job.pinned.items())): job for jobs in choices.values() for job in jobs}.values())
+    executed = dict(zip([(job.episode, tuple(job.pinned.items())) for job in unique],
+                        [o for _, _, o in run_with_setups(setups, unique, ctx.executor, "oracle (its choices, episode noise)", False)]))
     wide = table.pivot(index="episode", columns="mode", values=["duration_s", "success"])
     rows = []
-    for task in tasks:
+    for i, task in enumerate(tasks):
         e = task.episode
         done = bool(wide["success"][s.baseline][e]) and bool(wide["success"][s.oracle.like][e])
-        rows.append({"episode": e, "t_b_s": wide["duration_s"][s.baseline][e], "t_m_s": wide["duration_s"][s.oracle.like][e],
-                     "t_oracle_s": outcomes[e].duration_s, "oracle_succeeded": outcomes[e].success, "both_succeeded": done,
-                     **{f"oracle.{k}": v for k, v in outcomes[e].free_values.items()}})
+        row = {"episode": e, "t_b_s": wide["duration_s"][s.baseline][e], "t_m_s": wide["duration_s"][s.oracle.like][e],
+               "both_succeeded": done}
+        for prefix, jobs in choices.items():
+            outcome = executed[(e, tuple(jobs[i].pinned.items()))]
+            row |= {f"t_{prefix}oracle_s": outcome.duration_s, f"{prefix}oracle_succeeded": outcome.success,
+                    **{f"{prefix}oracle.{k}": v for k, v in outcome.free_values.items()}}
+        rows.append(row)
     oracle = pd.DataFrame(rows)
     ctx.tracker.log_table(oracle, "tables/oracle.csv")
-    used = oracle[oracle["both_succeeded"] & oracle["oracle_succeeded"]]
-    share = oracle_share(used["t_b_s"], used["t_m_s"], used["t_oracle_s"],
-                         np.random.default_rng([ctx.seed, 11]), s.oracle.bootstrap_samples)
-    ctx.tracker.log_metrics({"oracle/n_episodes": len(oracle), "oracle/n_used": share.n,
-                             "oracle/success_rate": float(oracle["oracle_succeeded"].mean()),
-                             "oracle/mean_t_oracle_s": share.t_oracle_s, "oracle/share_of_gain": share.share,
-                             "oracle/share_low": share.low, "oracle/share_high": share.high})
     print(f"oracle ({points} points per free parameter, chosen on {s.oracle.selection_streams} independent noise "
-          f"streams, {s.oracle.like}'s assertion and checks) succeeded in {int(oracle['oracle_succeeded'].sum())} of "
-          f"{len(oracle)} episodes; over the {share.n} where {s.baseline}, {s.oracle.like} and the oracle succeeded: "
-          f"t_b {share.t_baseline_s:.2f} s, t_m {share.t_mode_s:.2f} s, oracle {share.t_oracle_s:.2f} s; "
-          f"{s.oracle.like} achieves {100 * share.share:.0f} % of the oracle's gain "
-          f"(95 % bootstrap interval {100 * share.low:.0f}-{100 * share.high:.0f} %)")
+          f"streams, {s.oracle.like}'s assertion and checks; within its risk policy: {sum(admitted)} of {len(grid)} "
+          f"grid executions admitted at the first step):")
+    for prefix, label in (("", "oracle"), ("policy_", "oracle within the policy")):
+        used = oracle[oracle["both_succeeded"] & oracle[f"{prefix}oracle_succeeded"]]
+        share = oracle_share(used["t_b_s"], used["t_m_s"], used[f"t_{prefix}oracle_s"],
+                             np.random.default_rng([ctx.seed, 11]), s.oracle.bootstrap_samples)
+        ctx.tracker.log_metrics({f"oracle/{prefix}n_used": share.n,
+                                 f"oracle/{prefix}success_rate": float(oracle[f"{prefix}oracle_succeeded"].mean()),
+                                 f"oracle/{prefix}mean_t_oracle_s": share.t_oracle_s, f"oracle/{prefix}share_of_gain": share.share,
+                                 f"oracle/{prefix}share_low": share.low, f"oracle/{prefix}share_high": share.high})
+        print(f"  {label} succeeded in {int(oracle[f'{prefix}oracle_succeeded'].sum())} of {len(oracle)} episodes; over "
+              f"the {share.n} where {s.baseline}, {s.oracle.like} and it succeeded: t_b {share.t_baseline_s:.2f} s, "
+              f"t_m {share.t_mode_s:.2f} s, {label} {share.t_oracle_s:.2f} s; {s.oracle.like} achieves "
+              f"{100 * share.share:.0f} % of its gain (95 % bootstrap interval {100 * share.low:.0f}-{100 * share.high:.0f} %)")
+    ctx.tracker.log_metrics({"oracle/n_episodes": len(oracle)})
+
+
+def _admitted(ctx: RunContext, setups: Mapping[int, ExecutionSetup], tasks: Sequence[EpisodeTask],
+              grid: Sequence[EpisodeJob]) -> list[bool]:
+    """Per grid job, whether the oracle's mode could choose its point (``admitted_points``;
+    greedy's reference choice seeded by ``(seed, 12, episode)``)."""
+    out: dict[tuple[int, tuple[tuple[str, float], ...]], bool] = {}
+    for task in tasks:
+        setup = setups[task.episode]
+        pinned = list({tuple(job.pinned.items()): job.pinned for job in grid if job.episode == task.episode}.values())
+        mask = admitted_points(task, pinned, setup.modes[ORACLE_MODE], setup.predictors_of(ORACLE_MODE),
+                               instantiate(dict(setup.optimizer), _convert_="all"), np.random.default_rng([ctx.seed, 12, task.episode]))
+        out |= {(task.episode, tuple(p.items())): bool(ok) for p, ok in zip(pinned, mask)}
+    return [out[(job.episode, tuple(job.pinned.items()))] for job in grid]
 
 
 def _figures(ctx: RunContext, s: ExecutionScenario, setups: Mapping[int, ExecutionSetup], tasks: Sequence[EpisodeTask],
