@@ -81,8 +81,8 @@ assertions:
       near: {x: [ball_x, 2.0], y: [ball_y, 2.0]}
 optimizer_settings:            # per optimizer (by name): stop once the summed predicted duration
   genetic: {tol: 0.01}         # improves by < 10 ms over `patience` generations
-oracle:                        # brute force: 16 approach headings x 4 speeds at the ball, executed
-  episodes: 30
+oracle:                        # brute force: 16 approach headings x 4 speeds at the ball, executed;
+  episodes: 30                 # also the best of those refined's checks and risk bound admit (policy_*)
   points_per_parameter: {pos2.phi: 16, pos2.v: 4}
   like: refined
 figures:
