@@ -11,8 +11,9 @@ luckiest noise, not the best parameters.)
 The oracle may pick a point that its mode would never run: one its failure model rates likelier
 to fail than the mode's risk policy allows (it succeeded on the few selection streams). So the
 same grid also gives the oracle *within the policy*: the best of the points the mode's own
-checks and risk bound admit at the first step (``admitted_points``), what a mode with perfect
-duration knowledge but the same caution could gain.
+checks and risk bound admit at the first step (``admitted_points``) and of the mode's own
+choice (a coarse grid may admit few points near it), what a mode with perfect duration
+knowledge but the same caution could gain.
 """
 
 from __future__ import annotations

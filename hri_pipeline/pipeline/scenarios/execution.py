@@ -181,10 +181,11 @@ def _oracle(ctx: RunContext, s: ExecutionScenario, setups: Mapping[int, Executio
         raise ConfigError(f"scenario.oracle.points_per_parameter names {unknown}, not free parameters of the task "
                           f"({list(tasks[0].plan.free_names)})")
     grid = grid_jobs(tasks, points, s.oracle.selection_streams)
-    searched = run_with_setups(setups, grid, ctx.executor, "oracle (grid in simulation)", ctx.show_progress)
-    admitted = _admitted(ctx, setups, tasks, grid)
-    kept = [(job, result) for job, result, ok in zip(grid, searched, admitted) if ok]
-    choices = {"": chosen_jobs(tasks, grid, searched),
+    own = _own_choice_jobs(s, tasks, table)
+    searched = run_with_setups(setups, grid + own, ctx.executor, "oracle (grid in simulation)", ctx.show_progress)
+    admitted = _admitted(ctx, setups, tasks, grid) + [True] * len(own)
+    kept = [(job, result) for job, result, ok in zip(grid + own, searched, admitted) if ok]
+    choices = {"": chosen_jobs(tasks, grid, searched[: len(grid)]),
                "policy_": chosen_jobs(tasks, [job for job, _ in kept], [result for _, result in kept])}
     unique = list({(job.episode, tuple(job.pinned.items())): job for jobs in choices.values() for job in jobs}.values())
     executed = dict(zip([(job.episode, tuple(job.pinned.items())) for job in unique],
@@ -204,8 +205,8 @@ def _oracle(ctx: RunContext, s: ExecutionScenario, setups: Mapping[int, Executio
     oracle = pd.DataFrame(rows)
     ctx.tracker.log_table(oracle, "tables/oracle.csv")
     print(f"oracle ({points} points per free parameter, chosen on {s.oracle.selection_streams} independent noise "
-          f"streams, {s.oracle.like}'s assertion and checks; within its risk policy: {sum(admitted)} of {len(grid)} "
-          f"grid executions admitted at the first step):")
+          f"streams, {s.oracle.like}'s assertion and checks; within its risk policy: {sum(admitted[: len(grid)])} of {len(grid)} "
+          f"grid executions admitted at the first step, and {s.oracle.like}'s own choice):")
     for prefix, label in (("", "oracle"), ("policy_", "oracle within the policy")):
         used = oracle[oracle["both_succeeded"] & oracle[f"{prefix}oracle_succeeded"]]
         share = oracle_share(used["t_b_s"], used["t_m_s"], used[f"t_{prefix}oracle_s"],
@@ -219,6 +220,21 @@ def _oracle(ctx: RunContext, s: ExecutionScenario, setups: Mapping[int, Executio
               f"t_m {share.t_mode_s:.2f} s, {label} {share.t_oracle_s:.2f} s; {s.oracle.like} achieves "
               f"{100 * share.share:.0f} % of its gain (95 % bootstrap interval {100 * share.low:.0f}-{100 * share.high:.0f} %)")
     ctx.tracker.log_metrics({"oracle/n_episodes": len(oracle)})
+
+
+def _own_choice_jobs(s: ExecutionScenario, tasks: Sequence[EpisodeTask], table: pd.DataFrame) -> list[EpisodeJob]:
+    """``oracle.like``'s own choice of each task's free parameters (as it ran them), pinned on
+    the selection streams: a candidate of the oracle within the policy, so that oracle is never
+    worse than the mode on the streams it selects on, only where brute force finds better."""
+    ran = table[table["mode"] == s.oracle.like].set_index("episode")
+    jobs = []
+    for task in tasks:
+        pinned = {name: float(ran.loc[task.episode, f"free.{name}"]) for name in task.plan.free_names}
+        if not all(np.isfinite(list(pinned.values()))):  # it chose nothing (no valid choice)
+            continue
+        jobs += [EpisodeJob(task.episode, task.plan, ORACLE_MODE, pinned, task.setup, task.belief, stream)
+                 for stream in range(1, s.oracle.selection_streams + 1)]
+    return jobs
 
 
 def _admitted(ctx: RunContext, setups: Mapping[int, ExecutionSetup], tasks: Sequence[EpisodeTask],
