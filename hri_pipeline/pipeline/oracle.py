@@ -25,6 +25,7 @@ from dataclasses import replace
 from typing import Any, Mapping, Sequence
 
 import numpy as np
+import pandas as pd
 
 from hri_pipeline.pipeline.assertion import ExecutionPlan
 from hri_pipeline.pipeline.errors import ConfigError
@@ -119,6 +120,22 @@ def admitted_points(task: EpisodeTask, points: Sequence[Mapping[str, float]], mo
     limit_s = assessed_step(task.plan, predictors, 0, greedy.values, {}, checks)[1] + mode.risk_over_greedy_s
     limit_s = max(limit_s, float(risk_s[passed].min()))
     return passed & (risk_s <= limit_s + RISK_ROUNDING_S)
+
+
+def own_choice_jobs(tasks: Sequence[EpisodeTask], table: pd.DataFrame, mode: str, streams: int) -> list[EpisodeJob]:
+    """``mode``'s own choice of each task's free parameters (its ``free.<name>`` columns in the
+    outcomes ``table``, as it ran them), pinned on selection streams 1..``streams``: a candidate
+    of the oracle within the policy, which so is never worse than the mode on the streams it
+    selects on. A task whose mode chose nothing (no valid choice) has none."""
+    ran = table[table["mode"] == mode].set_index("episode")
+    jobs = []
+    for task in tasks:
+        pinned = {name: float(ran.loc[task.episode, f"free.{name}"]) for name in task.plan.free_names}
+        if not all(np.isfinite(list(pinned.values()))):
+            continue
+        jobs += [EpisodeJob(task.episode, task.plan, ORACLE_MODE, pinned, task.setup, task.belief, stream)
+                 for stream in range(1, streams + 1)]
+    return jobs
 
 
 def _count(name: str, points: int | Mapping[str, int]) -> int:

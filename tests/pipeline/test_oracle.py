@@ -3,6 +3,7 @@
 from dataclasses import replace
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from hri_pipeline.executors import LocalExecutor
@@ -11,7 +12,7 @@ from hri_pipeline.pipeline.errors import ConfigError
 from hri_pipeline.pipeline.evaluation import EpisodeJob, run_parallel
 from hri_pipeline.pipeline.execution import ChainOutcome, StepRecord
 from hri_pipeline.pipeline.modes import Mode
-from hri_pipeline.pipeline.oracle import ORACLE_MODE, admitted_points, chosen_jobs, grid_jobs, oracle_mode
+from hri_pipeline.pipeline.oracle import ORACLE_MODE, admitted_points, chosen_jobs, grid_jobs, oracle_mode, own_choice_jobs
 from hri_pipeline.pipeline.tasks import EpisodeTask
 
 from .test_evaluation import LETTERS, SETUP
@@ -89,3 +90,12 @@ def test_the_oracle_within_the_policy_keeps_the_points_the_modes_checks_and_risk
     never = {"approach_ball": lambda c: np.zeros(len(c["x"]), dtype=bool)}
     assert admitted(Mode("r", "refined", never)) == [-1.5, -0.75, 0.0, 0.75, 1.5]  # a subgoal before every point
     assert admitted(Mode("r", "refined")) == [-1.5, -0.75, 0.0, 0.75, 1.5]
+
+
+def test_the_modes_own_choice_is_pinned_on_every_selection_stream_unless_it_chose_nothing():
+    tasks = [EpisodeTask(e, approach_then_dribble()) for e in (3, 4)]
+    table = pd.DataFrame({"episode": [3, 3, 4, 4], "mode": ["greedy", "refined", "greedy", "refined"],
+                          "free.b.phi": [0.0, 0.75, 0.1, np.nan]})
+    jobs = own_choice_jobs(tasks, table, "refined", streams=2)
+    assert [(j.episode, j.mode, dict(j.pinned), j.stream) for j in jobs] == [
+        (3, ORACLE_MODE, {"b.phi": 0.75}, 1), (3, ORACLE_MODE, {"b.phi": 0.75}, 2)]  # episode 4: no valid choice

@@ -38,7 +38,7 @@ from hri_pipeline.pipeline.execution_setup import (
 from hri_pipeline.pipeline.failure_models import TrainedClassifier
 from hri_pipeline.pipeline.online import run_online
 from hri_pipeline.pipeline.online_report import report_online
-from hri_pipeline.pipeline.oracle import ORACLE_MODE, admitted_points, chosen_jobs, grid_jobs, oracle_mode
+from hri_pipeline.pipeline.oracle import ORACLE_MODE, admitted_points, chosen_jobs, grid_jobs, oracle_mode, own_choice_jobs
 from hri_pipeline.pipeline.planning_stage import run_plan_stage
 from hri_pipeline.pipeline.refinement import Predictor
 from hri_pipeline.pipeline.scenario_settings import ExecutionScenario
@@ -181,7 +181,7 @@ def _oracle(ctx: RunContext, s: ExecutionScenario, setups: Mapping[int, Executio
         raise ConfigError(f"scenario.oracle.points_per_parameter names {unknown}, not free parameters of the task "
                           f"({list(tasks[0].plan.free_names)})")
     grid = grid_jobs(tasks, points, s.oracle.selection_streams)
-    own = _own_choice_jobs(s, tasks, table)
+    own = own_choice_jobs(tasks, table, s.oracle.like, s.oracle.selection_streams)
     searched = run_with_setups(setups, grid + own, ctx.executor, "oracle (grid in simulation)", ctx.show_progress)
     admitted = _admitted(ctx, setups, tasks, grid) + [True] * len(own)
     kept = [(job, result) for job, result, ok in zip(grid + own, searched, admitted) if ok]
@@ -220,21 +220,6 @@ def _oracle(ctx: RunContext, s: ExecutionScenario, setups: Mapping[int, Executio
               f"t_m {share.t_mode_s:.2f} s, {label} {share.t_oracle_s:.2f} s; {s.oracle.like} achieves "
               f"{100 * share.share:.0f} % of its gain (95 % bootstrap interval {100 * share.low:.0f}-{100 * share.high:.0f} %)")
     ctx.tracker.log_metrics({"oracle/n_episodes": len(oracle)})
-
-
-def _own_choice_jobs(s: ExecutionScenario, tasks: Sequence[EpisodeTask], table: pd.DataFrame) -> list[EpisodeJob]:
-    """``oracle.like``'s own choice of each task's free parameters (as it ran them), pinned on
-    the selection streams: a candidate of the oracle within the policy, so that oracle is never
-    worse than the mode on the streams it selects on, only where brute force finds better."""
-    ran = table[table["mode"] == s.oracle.like].set_index("episode")
-    jobs = []
-    for task in tasks:
-        pinned = {name: float(ran.loc[task.episode, f"free.{name}"]) for name in task.plan.free_names}
-        if not all(np.isfinite(list(pinned.values()))):  # it chose nothing (no valid choice)
-            continue
-        jobs += [EpisodeJob(task.episode, task.plan, ORACLE_MODE, pinned, task.setup, task.belief, stream)
-                 for stream in range(1, s.oracle.selection_streams + 1)]
-    return jobs
 
 
 def _admitted(ctx: RunContext, setups: Mapping[int, ExecutionSetup], tasks: Sequence[EpisodeTask],
