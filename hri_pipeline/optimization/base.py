@@ -177,14 +177,14 @@ class EvaluationTracker:
         U = np.atleast_2d(np.asarray(U, dtype=float))
         if U.ndim != 2 or U.shape[1] != self.n_free:
             raise ValueError(f"{self.optimizer}: expected points of shape (n, {self.n_free}), got {U.shape}")
-        free = self._free_low + np.minimum(np.maximum(U, 0.0), 1.0) * self._free_width
+        free = self._free_low + np.clip(U, 0.0, 1.0) * self._free_width
         b = self.bounds
         if self._all_free:
             X = free
         else:
             X = np.repeat(b.low[None, :], U.shape[0], axis=0)
             X[:, self._free] = free
-        return np.minimum(np.maximum(X, b.low), b.high)  # = np.clip, without its dispatch
+        return np.clip(X, b.low, b.high)
 
     def __call__(self, U: np.ndarray) -> np.ndarray:
         """Costs of the unit-cube points ``U``; INVALID points are ``inf``."""

@@ -77,13 +77,12 @@ class GeneticOptimizer(BaseOptimizer):
         stall = StallCounter(self.tol, self.patience)
         n_children = m - self.n_elite
         offsets = (np.arange(k) * m)[:, None]  # island i's individuals at i * m .. in flat arrays
-        # mothers' then fathers' tournaments, each n_children per island, in one draw
-        entrant_offsets = np.tile(np.repeat(offsets[:, 0], n_children), 2)[:, None]
         generation = 0
         while generation < self.max_generations:
             generation += 1
             elite = np.argsort(cost, axis=1, kind="stable")[:, : self.n_elite] + offsets
-            mothers, fathers = self._tournament(pop, cost, entrant_offsets, rng).reshape(2, k, n_children, d)
+            mothers = self._tournament(pop, cost, n_children, rng)
+            fathers = self._tournament(pop, cost, n_children, rng)
             children = self._mutate(self._crossover(mothers, fathers, rng), sigma, rng)
             child_cost = evaluate(children.reshape(-1, d)).reshape(k, n_children)
             pop = np.concatenate([pop.reshape(-1, d)[elite], children], axis=1)
@@ -96,14 +95,14 @@ class GeneticOptimizer(BaseOptimizer):
         return generation
 
     def _tournament(
-        self, pop: np.ndarray, cost: np.ndarray, entrant_offsets: np.ndarray, rng: np.random.Generator
+        self, pop: np.ndarray, cost: np.ndarray, n: int, rng: np.random.Generator
     ) -> np.ndarray:
-        """One winner (lowest cost among ``tournament_size``) per row of ``entrant_offsets``:
-        the flat index of the first individual of the island the tournament is held on."""
-        entrants = rng.integers(cost.shape[1], size=(len(entrant_offsets), self.tournament_size))
-        entrants += entrant_offsets
-        winners = entrants[np.arange(len(entrants)), np.argmin(cost.ravel()[entrants], axis=1)]
-        return pop.reshape(cost.size, -1)[winners]
+        """``n`` tournament winners per island (lowest cost among ``tournament_size``)."""
+        k, m = cost.shape
+        entrants = rng.integers(m, size=(k * n, self.tournament_size))
+        entrants += np.repeat(np.arange(0, k * m, m), n)[:, None]  # indices into the flat population
+        winners = entrants[np.arange(k * n), np.argmin(cost.ravel()[entrants], axis=1)]
+        return pop.reshape(k * m, -1)[winners].reshape(k, n, -1)
 
     def _crossover(self, a: np.ndarray, b: np.ndarray, rng: np.random.Generator) -> np.ndarray:
         """BLX-alpha: each gene uniform on the parents' interval widened by ``blend_alpha``."""
@@ -114,7 +113,7 @@ class GeneticOptimizer(BaseOptimizer):
     def _mutate(self, x: np.ndarray, sigma: float, rng: np.random.Generator) -> np.ndarray:
         """Gaussian steps of ``sigma`` (bound widths) on a ``mutation_rate`` share of genes."""
         mask = rng.random(x.shape) < self.mutation_rate
-        return np.minimum(np.maximum(x + mask * (sigma * rng.standard_normal(x.shape)), 0.0), 1.0)  # = rng.normal(0, sigma)
+        return np.clip(x + mask * (sigma * rng.standard_normal(x.shape)), 0.0, 1.0)  # = rng.normal(0, sigma)
 
     @staticmethod
     def _migrate(pop: np.ndarray, cost: np.ndarray) -> None:
