@@ -33,7 +33,7 @@ from hri_pipeline.pipeline.evaluation import EpisodeJob
 from hri_pipeline.pipeline.execution import ChainOutcome
 from hri_pipeline.pipeline.modes import Mode
 from hri_pipeline.pipeline.refinement import (
-    RISK_ROUNDING_S, ChainObjective, Predictor, assessed, assessed_step, refine_step, window,
+    RISK_ROUNDING_S, ChainObjective, Predictor, assessed, refine_step, risk_limit, window,
 )
 from hri_pipeline.pipeline.tasks import EpisodeTask
 
@@ -49,6 +49,11 @@ DEFAULT_POINTS = 5
 MAX_GRID_EXECUTIONS = 200_000
 """The largest grid ``grid_jobs`` lays out (soccer's: 30 episodes x 64 points x 2 streams = 3840);
 a grid over many free parameters grows as points ** parameters and would not fit in memory."""
+
+
+def point_key(job: EpisodeJob) -> tuple[int, tuple[tuple[str, float], ...]]:
+    """A pinned job's episode and grid point, as a dictionary key."""
+    return job.episode, tuple(job.pinned.items())
 
 
 def grid_jobs(tasks: Sequence[EpisodeTask], points: int | Mapping[str, int], streams: int) -> list[EpisodeJob]:
@@ -80,7 +85,7 @@ def chosen_jobs(tasks: Sequence[EpisodeTask], grid: Sequence[EpisodeJob],
     time (``results``: one per ``grid`` job, in order), pinned on the episode's own stream."""
     runs: dict[int, dict[tuple[tuple[str, float], ...], list[ChainOutcome]]] = defaultdict(lambda: defaultdict(list))
     for job, (_, _, outcome) in zip(grid, results, strict=True):
-        runs[job.episode][tuple(job.pinned.items())].append(outcome)
+        runs[job.episode][point_key(job)[1]].append(outcome)
 
     def score(outcomes: list[ChainOutcome]) -> tuple[int, float]:
         times = [o.duration_s for o in outcomes if o.success]
@@ -113,11 +118,11 @@ def admitted_points(task: EpisodeTask, points: Sequence[Mapping[str, float]], mo
         return everything
     if mode.risk_over_greedy_s is None:
         return passed
-    greedy = refine_step(task.plan, predictors, 0, window("greedy", 0, plan.inserted), optimizer, rng, {}, None,
-                         checks, relax=False)
-    if not greedy.valid:
+    greedy = refine_step(task.plan, predictors, 0, window("greedy", 0, plan.inserted), optimizer, rng, {}, None, checks,
+                         relax=False)
+    limit_s = risk_limit(task.plan, predictors, 0, greedy, None, checks, mode.risk_over_greedy_s)
+    if limit_s is None:
         return passed
-    limit_s = assessed_step(task.plan, predictors, 0, greedy.values, {}, checks)[1] + mode.risk_over_greedy_s
     limit_s = max(limit_s, float(risk_s[passed].min()))
     return passed & (risk_s <= limit_s + RISK_ROUNDING_S)
 

@@ -360,17 +360,27 @@ def no_riskier_than_greedy(
     over the same window that does not, else the greedy choice: refinement does not buy speed
     with a likelier failure."""
     greedy = refine_step(plan, predictors, step, greedy_steps, optimizer, rng, fixed, start_override, checks, relax)
-    if not greedy.valid:
+    limit_s = risk_limit(plan, predictors, step, greedy, start_override, checks, tolerance_s)
+    if limit_s is None:
         return choice
-    risk = lambda r: assessed_step(plan, predictors, step, r.values, start_override, checks)[1]  # noqa: E731
-    limit_s = risk(greedy) + tolerance_s
-    if risk(choice) <= limit_s + RISK_ROUNDING_S:
+    if assessed_step(plan, predictors, step, choice.values, start_override, checks)[1] <= limit_s + RISK_ROUNDING_S:
         return replace(choice, wall_time_s=choice.wall_time_s + greedy.wall_time_s)
     capped = tuple(NoRiskierThan(c, limit_s) if k == step and c is not None else c for k, c in enumerate(checks))
     safer = refine_step(plan, predictors, step, choice.steps, optimizer, rng, fixed, start_override, capped, relax=False)
     pick = safer if safer.valid else greedy
     return replace(pick, wall_time_s=choice.wall_time_s + greedy.wall_time_s + safer.wall_time_s,
                    relaxations=max(choice.relaxations, pick.relaxations))
+
+
+def risk_limit(plan: InstantiatedPlan, predictors: Mapping[str, Predictor], step: int, greedy: Refinement,
+               start_override: Mapping[str, float] | None, checks: tuple[Validity | None, ...],
+               tolerance_s: float) -> float | None:
+    """The most expected failure cost a choice of ``step`` may have under ``risk_over_greedy_s
+    = tolerance_s``: that of ``greedy``'s choice plus the tolerance (None when greedy found no
+    valid choice, and nothing is bounded)."""
+    if not greedy.valid:
+        return None
+    return assessed_step(plan, predictors, step, greedy.values, start_override or {}, checks)[1] + tolerance_s
 
 
 def assessed_step(plan: InstantiatedPlan, predictors: Mapping[str, Predictor], step: int, values: np.ndarray,

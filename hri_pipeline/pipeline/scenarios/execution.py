@@ -38,7 +38,9 @@ from hri_pipeline.pipeline.execution_setup import (
 from hri_pipeline.pipeline.failure_models import TrainedClassifier
 from hri_pipeline.pipeline.online import run_online
 from hri_pipeline.pipeline.online_report import report_online
-from hri_pipeline.pipeline.oracle import ORACLE_MODE, admitted_points, chosen_jobs, grid_jobs, oracle_mode, own_choice_jobs
+from hri_pipeline.pipeline.oracle import (
+    ORACLE_MODE, admitted_points, chosen_jobs, grid_jobs, oracle_mode, own_choice_jobs, point_key,
+)
 from hri_pipeline.pipeline.planning_stage import run_plan_stage
 from hri_pipeline.pipeline.refinement import Predictor
 from hri_pipeline.pipeline.scenario_settings import ExecutionScenario
@@ -187,9 +189,9 @@ def _oracle(ctx: RunContext, s: ExecutionScenario, setups: Mapping[int, Executio
     kept = [(job, result) for job, result, ok in zip(grid + own, searched, admitted) if ok]
     choices = {"": chosen_jobs(tasks, grid, searched[: len(grid)]),
                "policy_": chosen_jobs(tasks, [job for job, _ in kept], [result for _, result in kept])}
-    unique = list({(job.episode, tuple(job.pinned.items())): job for jobs in choices.values() for job in jobs}.values())
-    executed = dict(zip([(job.episode, tuple(job.pinned.items())) for job in unique],
-                        [o for _, _, o in run_with_setups(setups, unique, ctx.executor, "oracle (its choices, episode noise)", False)]))
+    unique = list({point_key(job): job for jobs in choices.values() for job in jobs}.values())
+    ran = run_with_setups(setups, unique, ctx.executor, "oracle (its choices, episode noise)", False)
+    executed = {point_key(job): outcome for job, (_, _, outcome) in zip(unique, ran, strict=True)}
     wide = table.pivot(index="episode", columns="mode", values=["duration_s", "success"])
     rows = []
     for i, task in enumerate(tasks):
@@ -198,7 +200,7 @@ def _oracle(ctx: RunContext, s: ExecutionScenario, setups: Mapping[int, Executio
         row = {"episode": e, "t_b_s": wide["duration_s"][s.baseline][e], "t_m_s": wide["duration_s"][s.oracle.like][e],
                "both_succeeded": done}
         for prefix, jobs in choices.items():
-            outcome = executed[(e, tuple(jobs[i].pinned.items()))]
+            outcome = executed[point_key(jobs[i])]
             row |= {f"t_{prefix}oracle_s": outcome.duration_s, f"{prefix}oracle_succeeded": outcome.success,
                     **{f"{prefix}oracle.{k}": v for k, v in outcome.free_values.items()}}
         rows.append(row)
@@ -226,14 +228,17 @@ def _admitted(ctx: RunContext, setups: Mapping[int, ExecutionSetup], tasks: Sequ
               grid: Sequence[EpisodeJob]) -> list[bool]:
     """Per grid job, whether the oracle's mode could choose its point (``admitted_points``;
     greedy's reference choice seeded by ``(seed, 12, episode)``)."""
-    out: dict[tuple[int, tuple[tuple[str, float], ...]], bool] = {}
+    points: dict[int, dict[tuple, Mapping[str, float]]] = {}
+    for job in grid:  # each point once, whatever the streams it runs on
+        points.setdefault(job.episode, {})[point_key(job)] = job.pinned
+    admitted = {}
     for task in tasks:
-        setup = setups[task.episode]
-        pinned = list({tuple(job.pinned.items()): job.pinned for job in grid if job.episode == task.episode}.values())
-        mask = admitted_points(task, pinned, setup.modes[ORACLE_MODE], setup.predictors_of(ORACLE_MODE),
-                               instantiate(dict(setup.optimizer), _convert_="all"), np.random.default_rng([ctx.seed, 12, task.episode]))
-        out |= {(task.episode, tuple(p.items())): bool(ok) for p, ok in zip(pinned, mask)}
-    return [out[(job.episode, tuple(job.pinned.items()))] for job in grid]
+        setup, keys = setups[task.episode], list(points[task.episode])
+        mask = admitted_points(task, list(points[task.episode].values()), setup.modes[ORACLE_MODE],
+                               setup.predictors_of(ORACLE_MODE), instantiate(dict(setup.optimizer), _convert_="all"),
+                               np.random.default_rng([ctx.seed, 12, task.episode]))
+        admitted |= dict(zip(keys, map(bool, mask)))
+    return [admitted[point_key(job)] for job in grid]
 
 
 def _figures(ctx: RunContext, s: ExecutionScenario, setups: Mapping[int, ExecutionSetup], tasks: Sequence[EpisodeTask],
