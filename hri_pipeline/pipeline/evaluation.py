@@ -4,20 +4,23 @@ Episodes run in batches on the run's executor (local worker processes or Ray tas
 batch with its own world; episode ``i`` uses noise and optimiser generators seeded by
 ``(seed, i)`` only, so results do not depend on the executor or the number of workers, and
 every mode of one episode sees the same start and the same noise stream. A job may ask for
-another, independent stream of its episode (the oracle selects its grid point on those).
+another, independent noise stream of its episode (the oracle selects its grid point on those);
+its optimiser draws stay the episode's own, so a mode decides the first step on every stream
+as on the episode's own. That decision is made once per batch (``FirstDecisions``): jobs of
+the same episode, mode and pinned values that differ only in their noise stream share it.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, Mapping, Sequence
+from typing import Any, Hashable, Mapping, Sequence
 
 import numpy as np
 import pandas as pd
 from hydra.utils import instantiate
 
 from hri_pipeline.executors import Executor
-from hri_pipeline.pipeline.execution import ChainOutcome, execute_plan
+from hri_pipeline.pipeline.execution import ChainOutcome, FirstDecisions, execute_plan
 from hri_pipeline.pipeline.modes import Mode
 from hri_pipeline.pipeline.progress import Progress
 from hri_pipeline.pipeline.refinement import Predictor
@@ -64,10 +67,17 @@ def episode_jobs(tasks: Sequence[EpisodeTask], modes: Sequence[str]) -> list[Epi
 
 
 def _rngs(seed: int, episode: int, stream: int = 0) -> tuple[np.random.Generator, np.random.Generator]:
+    """The job's noise generator (of its stream) and optimiser generator (the episode's)."""
     replicate = [stream] if stream else []
     noise = np.random.default_rng(np.random.SeedSequence([seed, 7, episode, *replicate]))
-    optimizer = np.random.default_rng(np.random.SeedSequence([seed, 8, episode, *replicate]))
+    optimizer = np.random.default_rng(np.random.SeedSequence([seed, 8, episode]))
     return noise, optimizer
+
+
+def first_decision_key(job: EpisodeJob) -> Hashable:
+    """What a job's first decision depends on besides the setup: its episode (start, plan,
+    optimiser draws), mode and pinned values; not its noise stream."""
+    return job.episode, job.mode, tuple(sorted((job.pinned or {}).items()))
 
 
 def run_episodes(
@@ -77,6 +87,7 @@ def run_episodes(
     world = instantiate(dict(setup.world), _convert_="all")
     skills = {name: instantiate(dict(spec), _convert_="all") for name, spec in setup.skills.items()}
     optimizer = instantiate(dict(setup.optimizer), _convert_="all")
+    first_decisions = FirstDecisions()
     out = []
     try:
         for job in jobs:
@@ -84,6 +95,7 @@ def run_episodes(
             outcome = execute_plan(
                 world, skills, job.plan, setup.modes[job.mode], setup.predictors_of(job.mode), optimizer, noise_rng, optimizer_rng,
                 pinned=job.pinned, record_trajectory=record_trajectory, setup=job.setup, belief=job.belief,
+                first_decision=first_decisions.of(first_decision_key(job)),
             )
             out.append((job.episode, job.mode, outcome))
     finally:

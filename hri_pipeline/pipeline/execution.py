@@ -4,18 +4,22 @@ At every step the robot observes where it really is (its start state); the mode 
 (``modes.Mode.choose``) whether to assert subgoals before the step and which free parameters
 to run it with; the skill runs. Subgoals that were executed are pinned. A step for which no
 choice passes the failure checks, even relaxed, is not run: it fails with ``no_valid_choice``.
+
+The first decision depends only on the episode's start, the mode, the pinned values and the
+optimiser's draws, not on the noise of the execution: ``FirstDecision`` lets executions that
+share those make it once.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Mapping
+from typing import Any, Callable, Hashable, Mapping
 
 import numpy as np
 
 from hri_pipeline.pipeline.assertion import ExecutionPlan
 from hri_pipeline.pipeline.modes import Mode
-from hri_pipeline.pipeline.refinement import Predictor
+from hri_pipeline.pipeline.refinement import Predictor, Refinement
 from hri_pipeline.planning import InstantiatedPlan
 from hri_pipeline.skills.base import Skill
 
@@ -70,6 +74,32 @@ class ChainOutcome:
         return next((s.failure for s in self.steps if not s.success), "")
 
 
+@dataclass
+class FirstDecision:
+    """The first step's decision of the executions that share it: made by the first of them,
+    replayed for the others together with the optimiser generator's state after it (so their
+    later decisions draw what they would have drawn)."""
+
+    made: tuple[ExecutionPlan, Refinement, dict] | None = None
+
+    def choose(self, optimizer_rng: np.random.Generator, decide: Callable[[], tuple[ExecutionPlan, Refinement]]
+               ) -> tuple[ExecutionPlan, Refinement]:
+        if self.made is None:
+            plan, choice = decide()
+            self.made = (plan, choice, optimizer_rng.bit_generator.state)
+        else:
+            plan, choice, state = self.made
+            optimizer_rng.bit_generator.state = state
+        return plan, choice
+
+
+class FirstDecisions(dict):
+    """``FirstDecision``s by key: what the first decision depends on (see ``evaluation``)."""
+
+    def of(self, key: Hashable) -> FirstDecision:
+        return self.setdefault(key, FirstDecision())
+
+
 def execute_plan(
     world: Any,
     skills: Mapping[str, Skill],
@@ -83,11 +113,14 @@ def execute_plan(
     record_trajectory: bool = False,
     setup: tuple[str, Mapping[str, float]] | None = None,
     belief: Mapping[str, float] | None = None,
+    first_decision: FirstDecision | None = None,
 ) -> ChainOutcome:
     """Reset the world to the episode's start, then run each step in ``mode``; ``pinned``
     fixes free parameters beforehand (the oracle's grid), on top of the mode's own fixed
     values. The start is the world laid out as ``belief`` (``world.apply_belief``) when given,
-    else the ``reset_to`` of ``setup`` (skill, parameters) or, by default, of the first step."""
+    else the ``reset_to`` of ``setup`` (skill, parameters) or, by default, of the first step.
+    ``first_decision``: shared with other executions of the same start, mode, pinned values
+    and optimiser draws (the caller's promise), which differ only in their noise."""
     current = ExecutionPlan.of(plan)
     fixed = {**mode.fixed_values(plan), **dict(pinned or {})}
     if belief is not None:
@@ -101,8 +134,11 @@ def execute_plan(
     values = np.zeros(0)
     k = 0
     while k < len(current.plan.steps):
-        current, choice = mode.choose(current, k, predictors, optimizer, optimizer_rng, fixed,
-                                      lambda skill: skills[skill].start_state(world))
+        def decide() -> tuple[ExecutionPlan, Refinement]:
+            return mode.choose(current, k, predictors, optimizer, optimizer_rng, fixed,
+                               lambda skill: skills[skill].start_state(world))
+
+        current, choice = first_decision.choose(optimizer_rng, decide) if k == 0 and first_decision else decide()
         step = current.plan.steps[k]
         skill = skills[step.skill]
         values = choice.values

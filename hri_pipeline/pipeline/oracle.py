@@ -2,7 +2,8 @@
 
 Every combination of a grid over an episode's free parameters is executed with the same
 assertion and failure checks as the mode it bounds (asserted subgoals are refined as that
-mode refines them), on noise streams independent of the episode's own. The grid point that
+mode refines them), on noise streams independent of the episode's own (the optimiser's draws
+stay the episode's own: a point's first decision is the same on every stream). The grid point that
 succeeded most often, and then was fastest on average, is the oracle's choice; it is executed
 once more on the episode's own noise stream, as every mode is, and that execution is the
 oracle's time. (The fastest of many noisy executions would be biased low: it picks the

@@ -1,11 +1,14 @@
 """Executing modes on the real PowerCube arm: same seed -> same result for any worker count."""
 
+from dataclasses import replace
+
 import numpy as np
 import pandas as pd
 
 from hri_pipeline.executors import LocalExecutor
 from hri_pipeline.pipeline.comparison import compare_modes
 from hri_pipeline.pipeline.evaluation import EpisodeJob, ExecutionSetup, outcomes_table, run_parallel
+from hri_pipeline.pipeline.execution import FirstDecision
 from hri_pipeline.pipeline.modes import Mode
 from hri_pipeline.pipeline.tasks import letter_plan
 
@@ -61,3 +64,40 @@ def test_refined_waypoint_velocities_draw_faster_than_stopping():
     assert (baseline[np.isfinite(baseline)] == 0.0).all()  # zero waypoint velocities
     refined = table[table["mode"] == "refined"]
     assert (refined.filter(like="free.").abs().to_numpy() > 0.05).any()
+
+
+def flat(columns):
+    """A duration model that rates every choice alike: the optimiser's pick is its draws'."""
+    return np.ones(len(np.asarray(columns["q1"])))
+
+
+def test_noise_streams_of_one_job_share_its_first_decision_and_replay_it_exactly():
+    # in one batch the streams share the first decision (made once), in batches of one each
+    # makes its own: the executions are the same, and so is the first step's choice on every
+    # stream; on a flat model every choice is the optimiser's draws', and U's second step
+    # refines v2 with the draws after the first decision's
+    setup = replace(SETUP, predictors={"reach": flat})
+    streams = [EpisodeJob(1, LETTERS[1], "refined", stream=s) for s in (0, 1, 2)]
+    shared = run_parallel(setup, streams, executor=LocalExecutor(1), label="t", show_progress=False, batch=3)
+    alone = run_parallel(setup, streams, executor=LocalExecutor(1), label="t", show_progress=False, batch=1)
+    for (_, _, a), (_, _, b) in zip(shared, alone, strict=True):
+        assert [s.parameters for s in a.steps] == [s.parameters for s in b.steps]
+        assert [s.observed_s for s in a.steps] == [s.observed_s for s in b.steps]
+    first = {name: v for name, v in shared[0][2].free_values.items() if name in LETTERS[1].steps[0].free.values()}
+    assert first and all({n: o.free_values[n] for n in first} == first for _, _, o in shared)
+    assert len({tuple(s.observed_s for s in o.steps) for _, _, o in shared}) == 3  # each stream its own noise
+
+
+def test_a_first_decision_is_made_once_and_replayed_with_the_generator_state_after_it():
+    calls = []
+
+    def decide(rng):
+        calls.append(1)
+        return "plan", rng.random()
+
+    memo = FirstDecision()
+    a, b = (np.random.default_rng(5) for _ in range(2))
+    made = memo.choose(a, lambda: decide(a))
+    replayed = memo.choose(b, lambda: decide(b))
+    assert replayed == made and len(calls) == 1
+    assert a.random() == b.random()  # b continues where a's decision left its generator
