@@ -6,12 +6,13 @@ batch with its own world; episode ``i`` uses noise and optimiser generators seed
 every mode of one episode sees the same start and the same noise stream. A job may ask for
 another, independent noise stream of its episode (the oracle selects its grid point on those);
 its optimiser draws stay the episode's own, so a mode decides the first step on every stream
-as on the episode's own. That decision is made once per batch (``FirstDecisions``): jobs of
+as on the episode's own. That decision is made once per batch (``FirstDecision``): jobs of
 the same episode, mode and pinned values that differ only in their noise stream share it.
 """
 
 from __future__ import annotations
 
+from collections import defaultdict
 from dataclasses import dataclass, field
 from typing import Any, Hashable, Mapping, Sequence
 
@@ -20,7 +21,7 @@ import pandas as pd
 from hydra.utils import instantiate
 
 from hri_pipeline.executors import Executor
-from hri_pipeline.pipeline.execution import ChainOutcome, FirstDecisions, execute_plan
+from hri_pipeline.pipeline.execution import ChainOutcome, FirstDecision, execute_plan
 from hri_pipeline.pipeline.modes import Mode
 from hri_pipeline.pipeline.progress import Progress
 from hri_pipeline.pipeline.refinement import Predictor
@@ -87,7 +88,7 @@ def run_episodes(
     world = instantiate(dict(setup.world), _convert_="all")
     skills = {name: instantiate(dict(spec), _convert_="all") for name, spec in setup.skills.items()}
     optimizer = instantiate(dict(setup.optimizer), _convert_="all")
-    first_decisions = FirstDecisions()
+    first_decisions: defaultdict[Hashable, FirstDecision] = defaultdict(FirstDecision)  # by first_decision_key
     out = []
     try:
         for job in jobs:
@@ -95,7 +96,7 @@ def run_episodes(
             outcome = execute_plan(
                 world, skills, job.plan, setup.modes[job.mode], setup.predictors_of(job.mode), optimizer, noise_rng, optimizer_rng,
                 pinned=job.pinned, record_trajectory=record_trajectory, setup=job.setup, belief=job.belief,
-                first_decision=first_decisions.of(first_decision_key(job)),
+                first_decision=first_decisions[first_decision_key(job)],
             )
             out.append((job.episode, job.mode, outcome))
     finally:

@@ -13,7 +13,7 @@ share those make it once.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Callable, Hashable, Mapping
+from typing import Any, Callable, Mapping
 
 import numpy as np
 
@@ -91,13 +91,6 @@ class FirstDecision:
             plan, choice, state = self.made
             optimizer_rng.bit_generator.state = state
         return plan, choice
-
-
-class FirstDecisions(dict):
-    """``FirstDecision``s by key: what the first decision depends on (see ``evaluation``)."""
-
-    def of(self, key: Hashable) -> FirstDecision:
-        return self.setdefault(key, FirstDecision())
 
 
 def execute_plan(
