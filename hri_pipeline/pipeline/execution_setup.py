@@ -164,6 +164,7 @@ def _assertion(ctx: RunContext, a: AssertionSettings, models: Mapping[str, Train
         leg_parameters=skill_parameters(ctx, leg.skill) if leg is not None else (),
         leg_subgoals=a.leg_subgoals,
         checks_from_subgoal={skill: _guard(models, c, priced) for skill, c in a.checks_from_subgoal.items()},
+        starts=dict(a.starts),
     )
 
 

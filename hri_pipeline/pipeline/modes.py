@@ -9,6 +9,12 @@ One decision per step, made from the state the robot observes when the step is d
    passes the checks (or, with nothing left to choose, the check rejects the step), a subgoal
    is inserted before it; if the leg to the subgoal has no passing choice either, up to
    ``leg_subgoals`` more subgoals are inserted before the leg. Then the (first) step is refined.
+   With the assertion's ``starts``, a decision that asserts a subgoal (and each later decision
+   at an asserted leg) is made again with the guarded step's own free parameters pinned at each
+   point of a grid: the subgoal's placement depends on how the step is to arrive, which one
+   search over both together often misses. The choice with the least predicted window cost
+   that passes every check unrelaxed, and is no riskier at this step than the joint choice, is
+   kept (the joint choice where none is).
 
 A point that passes no check even after every relaxation is not executed: the step fails with
 cause ``no_valid_choice`` (``execution``).
@@ -16,14 +22,16 @@ cause ``no_valid_choice`` (``execution``).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+import itertools
+from dataclasses import dataclass, field, replace
 from typing import Any, Callable, Mapping
 
 import numpy as np
 
 from hri_pipeline.pipeline.assertion import ExecutionPlan, SubgoalSpec
 from hri_pipeline.pipeline.refinement import (
-    AllChecks, Predictor, Refinement, Validity, no_riskier_than_greedy, passes, refine_step, window,
+    RISK_ROUNDING_S, AllChecks, ChainObjective, Predictor, Refinement, Validity, assessed_step, no_riskier_than_greedy,
+    passes, refine_step, window,
 )
 from hri_pipeline.planning import InstantiatedPlan
 
@@ -44,6 +52,27 @@ class Assertion:
     leg_subgoals: int = 1
     checks_from_subgoal: Mapping[str, Validity] = field(default_factory=dict)
     """Skill -> a further check of a step that starts at an asserted subgoal."""
+    starts: Mapping[str, int] = field(default_factory=dict)
+    """Guarded-step parameter -> grid points of the decisions made pinned (see the module)."""
+
+    def start_points(self, plan: ExecutionPlan, step: int, pinned: Mapping[str, float]) -> list[dict[str, float]]:
+        """The grid of pinned values for a decision at ``step``, an asserted leg or the
+        guarded step itself: over the free parameters that the guarded step it serves sets and
+        that are not pinned yet (none: an empty list)."""
+        served = next((k for k in range(step, len(plan.inserted)) if not plan.inserted[k]), None)
+        if not self.starts or served is None or plan.plan.steps[served].skill != self.before:
+            return []
+        bound = {f.name: (f.low, f.high) for f in plan.plan.free_parameters}
+        own = plan.plan.steps[served].free
+        axes = {own[p]: _axis(p, *bound[own[p]], n) for p, n in self.starts.items() if p in own and own[p] not in pinned}
+        return [dict(zip(axes, map(float, point))) for point in itertools.product(*axes.values())] if axes else []
+
+
+def _axis(parameter: str, low: float, high: float, n: int) -> np.ndarray:
+    """``n`` points over [low, high]; a heading's full turn without its repeated end."""
+    if parameter.startswith("phi") and np.isclose(high - low, 2 * np.pi, atol=1e-3):
+        return np.linspace(low, high, n, endpoint=False)
+    return np.linspace(low, high, n)
 
 
 @dataclass(frozen=True)
@@ -96,17 +125,17 @@ class Mode:
     ) -> tuple[ExecutionPlan, Refinement]:
         """The plan (with any subgoals asserted before ``step``) and the choice for ``step``."""
 
-        def refine(current: ExecutionPlan, relax: bool) -> Refinement:
+        def refine(current: ExecutionPlan, relax: bool, fixed: Mapping[str, float]) -> Refinement:
             start = observe(current.plan.steps[step].skill)
             steps = window(self.window_kind, step, current.inserted)
             checks = self.step_checks(current)
-            choice = refine_step(current.plan, predictors, step, steps, optimizer, rng, pinned, start, checks, relax)
+            choice = refine_step(current.plan, predictors, step, steps, optimizer, rng, fixed, start, checks, relax)
             if self.risk_over_greedy_s is None or not choice.valid or checks[step] is None:
                 return choice
             greedy_steps = window("greedy", step, current.inserted)
             if steps == greedy_steps:
                 return choice
-            return no_riskier_than_greedy(current.plan, predictors, step, greedy_steps, optimizer, rng, pinned, start,
+            return no_riskier_than_greedy(current.plan, predictors, step, greedy_steps, optimizer, rng, fixed, start,
                                           checks, relax, choice, self.risk_over_greedy_s)
 
         def passing(current: ExecutionPlan, choice: Refinement) -> bool:
@@ -116,15 +145,51 @@ class Mode:
             return passes(current.plan, predictors, step, choice.values, start, self.step_checks(current))
 
         a = self.assertion
-        if a is None or plan.plan.steps[step].skill != a.before or plan.from_subgoal[step]:
-            return plan, refine(plan, relax=True)
-        first = refine(plan, relax=False)
-        if passing(plan, first):
-            return plan, first
-        plan = plan.with_subgoal(step, a.subgoal, a.subgoal_parameters)
-        for _ in range(a.leg_subgoals if a.leg_subgoal is not None else 0):
-            leg = refine(plan, relax=False)
-            if passing(plan, leg):
-                return plan, leg
-            plan = plan.with_subgoal(step, a.leg_subgoal, a.leg_parameters)
-        return plan, refine(plan, relax=True)
+
+        def decide(fixed: Mapping[str, float]) -> tuple[ExecutionPlan, Refinement]:
+            current = plan
+            if a is None or current.plan.steps[step].skill != a.before or current.from_subgoal[step]:
+                return current, refine(current, True, fixed)
+            first = refine(current, False, fixed)
+            if passing(current, first):
+                return current, first
+            current = current.with_subgoal(step, a.subgoal, a.subgoal_parameters)
+            for _ in range(a.leg_subgoals if a.leg_subgoal is not None else 0):
+                leg = refine(current, False, fixed)
+                if passing(current, leg):
+                    return current, leg
+                current = current.with_subgoal(step, a.leg_subgoal, a.leg_parameters)
+            return current, refine(current, True, fixed)
+
+        joint = decide(pinned)
+        points = a.start_points(joint[0], step, pinned) if a is not None and joint[0].inserted[step] else []
+        if not points:
+            return joint
+        return self._best_start(joint, [decide({**pinned, **point}) for point in points], step, predictors,
+                                observe(joint[0].plan.steps[step].skill))
+
+    def _best_start(self, joint: tuple[ExecutionPlan, Refinement], pinned: list[tuple[ExecutionPlan, Refinement]],
+                    step: int, predictors: Mapping[str, Predictor], start: Mapping[str, float]
+                    ) -> tuple[ExecutionPlan, Refinement]:
+        """Of the joint decision and the pinned ones, the one with the least predicted window
+        cost that passes every check unrelaxed and is no riskier at ``step`` than the joint
+        choice (the joint decision where none is)."""
+
+        def cost_and_risk(decision: tuple[ExecutionPlan, Refinement]) -> tuple[float, float]:
+            current, choice = decision
+            if not choice.valid:
+                return np.inf, np.inf
+            checks = self.step_checks(current)
+            objective = ChainObjective(current.plan, predictors, window(self.window_kind, step, current.inserted),
+                                       {step: dict(start)}, checks)
+            risk_s = assessed_step(current.plan, predictors, step, choice.values, start, checks)[1]
+            return float(objective(choice.values[None, :])[0]), risk_s
+
+        best, (best_cost, joint_risk) = joint, cost_and_risk(joint)
+        for decision in pinned:
+            cost, risk_s = cost_and_risk(decision)
+            if cost < best_cost and (not np.isfinite(joint_risk) or risk_s <= joint_risk + RISK_ROUNDING_S):
+                best, best_cost = decision, cost
+        _, choice = best
+        wall_s = joint[1].wall_time_s + sum(c.wall_time_s for _, c in pinned)
+        return best[0], replace(choice, wall_time_s=wall_s)

@@ -166,13 +166,16 @@ class AssertionSettings:
     such a step that passes its failure checks, a ``subgoal`` is inserted before it; when the
     leg to that subgoal has no passing choice either, up to ``leg_subgoals`` more subgoals
     (``leg_subgoal``) are inserted before the leg. A step that starts at an asserted subgoal
-    must also pass ``checks_from_subgoal`` (models learned at such starts)."""
+    must also pass ``checks_from_subgoal`` (models learned at such starts). ``starts``: points
+    per free parameter of the guarded step (by its parameter name, e.g. ``{phi_g: 16, v_g: 4}``)
+    of a grid from which a decision that asserts a subgoal is also made (``modes.Assertion``)."""
 
     before: str
     subgoal: SubgoalSpec
     leg_subgoal: SubgoalSpec | None = None
     leg_subgoals: int = bounded(NON_NEGATIVE, 1)
     checks_from_subgoal: Mapping[str, CheckSettings] = field(default_factory=dict)
+    starts: Mapping[str, int] = bounded(Interval(1), default_factory=dict)
 
 
 @dataclass(frozen=True)

@@ -145,3 +145,57 @@ def test_no_riskier_than_greedy_keeps_refinement_from_buying_speed_with_risk():
     assert chosen(Mode("refined", "refined", checks)) == pytest.approx(0.75)  # 4 s faster dribble for 0.75 s of risk
     assert chosen(Mode("safe", "refined", checks, risk_over_greedy_s=0.0)) == pytest.approx(0.0)
     assert chosen(Mode("tolerant", "refined", checks, risk_over_greedy_s=0.8)) == pytest.approx(0.75)
+
+
+ALIGNED = SubgoalSpec("goto_pose_near_ball", POSE[4:], POSE[:4], {k: RANGES[k] for k in ("x", "y", "v")},
+                      {"ball_x": "x_g", "ball_y": "y_g"}, aligned={"phi": "phi_g"})
+
+
+def approach_with_free_heading(x_start: float = 1.0) -> InstantiatedPlan:
+    """An approach from in front of the ball whose arrival heading ``b.phi`` is free."""
+    values = dict(zip(POSE, (x_start, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)))
+    step = InstantiatedStep(0, "approach_ball", "approachball", ("a", "b"),
+                            tuple(StepParameter(p, free="b.phi") if p == "phi_g" else StepParameter(p, value=values[p]) for p in POSE))
+    return InstantiatedPlan((step,), (FreeParameter("b.phi", -1.5, 1.5),))
+
+
+def starts_mode(starts, approach_check) -> Mode:
+    a = Assertion("approach_ball", ALIGNED, LEG, LEG_SUBGOAL, LEG, 1, starts=starts)
+    return Mode("m", "refined", {"approach_ball": approach_check, "goto_pose_near_ball": clear_leg}, a)
+
+
+def heading_near_half(c):
+    """Stand-in approach model: succeeds from behind the ball, arriving at 0.5 +- 0.2 rad only."""
+    return from_behind(c) & (np.abs(np.asarray(c["phi_g"]) - 0.5) < 0.2)
+
+
+def test_start_points_grid_the_guarded_steps_own_free_parameters_not_yet_pinned():
+    a = starts_mode({"phi_g": 4, "v_g": 3}, from_behind).assertion
+    plan = ExecutionPlan.of(approach_with_free_heading()).with_subgoal(0, ALIGNED, LEG)
+    points = a.start_points(plan, 0, {})  # at the leg: it serves the approach, which sets b.phi (v_g is bound)
+    assert [p["b.phi"] for p in points] == pytest.approx([-1.5, -0.5, 0.5, 1.5])
+    assert a.start_points(plan, 0, {"b.phi": 0.2}) == []  # pinned already: nothing left to grid
+    assert starts_mode({}, from_behind).assertion.start_points(plan, 0, {}) == []
+
+
+def test_an_asserting_decision_is_also_made_from_the_grid_of_arrivals():
+    # The joint search (5 grid points per parameter: headings -1.5, -0.75, 0, 0.75, 1.5) never arrives
+    # near 0.5 rad, where alone the approach can succeed; pinned at the starts' 0.5 a subgoal behind the
+    # ball passes.
+    plan = approach_with_free_heading()
+    joint_plan, joint = choose(starts_mode({}, heading_near_half), plan)
+    assert joint_plan.n_subgoals >= 1 and not joint.valid
+    chosen_plan, choice = choose(starts_mode({"phi_g": 4}, heading_near_half), plan)
+    chosen = dict(zip(chosen_plan.plan.free_names, choice.values))
+    assert choice.valid and choice.relaxations == 0 and chosen_plan.n_subgoals == 1
+    assert chosen["b.phi"] == pytest.approx(0.5) and chosen["subgoal0.x"] < -0.5
+
+
+def test_the_joint_decision_stays_where_no_pinned_one_is_predicted_faster():
+    # Every heading passes from behind; the joint search finds the subgoal straight behind (heading 0),
+    # which none of the starts' headings (-1.5, -0.5, 0.5, 1.5) beats.
+    plan = approach_with_free_heading()
+    _, joint = choose(starts_mode({}, from_behind), plan)
+    chosen_plan, choice = choose(starts_mode({"phi_g": 4}, from_behind), plan)
+    assert choice.valid and chosen_plan.n_subgoals == 1
+    assert choice.values == pytest.approx(joint.values)
