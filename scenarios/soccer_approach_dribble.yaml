@@ -61,7 +61,6 @@ checks:
 assertions:
   approach:
     before: approach_ball
-    starts: {phi_g: 16, v_g: 4}   # an asserting decision is also made from the oracle's grid of arrivals
     subgoal:
       skill: goto_pose_near_ball
       goal_parameters: [x_g, y_g, phi_g, v_g]

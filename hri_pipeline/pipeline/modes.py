@@ -64,13 +64,14 @@ class Assertion:
             return []
         bound = {f.name: (f.low, f.high) for f in plan.plan.free_parameters}
         own = plan.plan.steps[served].free
-        axes = {own[p]: _axis(p, *bound[own[p]], n) for p, n in self.starts.items() if p in own and own[p] not in pinned}
+        axes = {own[p]: grid_axis(own[p], *bound[own[p]], n) for p, n in self.starts.items() if p in own and own[p] not in pinned}
         return [dict(zip(axes, map(float, point))) for point in itertools.product(*axes.values())] if axes else []
 
 
-def _axis(parameter: str, low: float, high: float, n: int) -> np.ndarray:
-    """``n`` points over [low, high]; a heading's full turn without its repeated end."""
-    if parameter.startswith("phi") and np.isclose(high - low, 2 * np.pi, atol=1e-3):
+def grid_axis(name: str, low: float, high: float, n: int) -> np.ndarray:
+    """``n`` points over [low, high] of the free parameter ``name``; a heading's (``*phi``)
+    full turn without its repeated end."""
+    if name.endswith("phi") and np.isclose(high - low, 2 * np.pi, atol=1e-3):
         return np.linspace(low, high, n, endpoint=False)
     return np.linspace(low, high, n)
 

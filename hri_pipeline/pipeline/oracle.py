@@ -32,7 +32,7 @@ from hri_pipeline.pipeline.assertion import ExecutionPlan
 from hri_pipeline.pipeline.errors import ConfigError
 from hri_pipeline.pipeline.evaluation import EpisodeJob
 from hri_pipeline.pipeline.execution import ChainOutcome
-from hri_pipeline.pipeline.modes import Mode
+from hri_pipeline.pipeline.modes import Mode, grid_axis
 from hri_pipeline.pipeline.refinement import (
     RISK_ROUNDING_S, ChainObjective, Predictor, assessed, refine_step, risk_limit, window,
 )
@@ -149,7 +149,4 @@ def _count(name: str, points: int | Mapping[str, int]) -> int:
 
 
 def _axis(name: str, low: float, high: float, points: int | Mapping[str, int]) -> np.ndarray:
-    n = _count(name, points)
-    if name.endswith("phi") and np.isclose(high - low, 2 * np.pi, atol=1e-3):
-        return np.linspace(low, high, n, endpoint=False)
-    return np.linspace(low, high, n)
+    return grid_axis(name, low, high, _count(name, points))
