@@ -56,11 +56,11 @@ class Assertion:
     """Guarded-step parameter -> grid points of the decisions made pinned (see the module)."""
 
     def start_points(self, plan: ExecutionPlan, step: int, pinned: Mapping[str, float]) -> list[dict[str, float]]:
-        """The grid of pinned values for a decision at ``step``, an asserted leg or the
-        guarded step itself: over the free parameters that the guarded step it serves sets and
-        that are not pinned yet (none: an empty list)."""
+        """The grid of pinned values for a decision at ``step`` where ``step`` is an asserted leg
+        of the guarded step: over the free parameters that the guarded step sets and that are
+        not pinned yet (none, or not such a leg: an empty list)."""
         served = next((k for k in range(step, len(plan.inserted)) if not plan.inserted[k]), None)
-        if not self.starts or served is None or plan.plan.steps[served].skill != self.before:
+        if not self.starts or not plan.inserted[step] or served is None or plan.plan.steps[served].skill != self.before:
             return []
         bound = {f.name: (f.low, f.high) for f in plan.plan.free_parameters}
         own = plan.plan.steps[served].free
@@ -163,7 +163,7 @@ class Mode:
             return current, refine(current, True, fixed)
 
         joint = decide(pinned)
-        points = a.start_points(joint[0], step, pinned) if a is not None and joint[0].inserted[step] else []
+        points = a.start_points(joint[0], step, pinned) if a is not None else []
         if not points:
             return joint
         return self._best_start(joint, [decide({**pinned, **point}) for point in points], step, predictors,

@@ -72,7 +72,7 @@ def grid_jobs(tasks: Sequence[EpisodeTask], points: int | Mapping[str, int], str
     jobs = []
     for task in tasks:
         low, high = task.plan.bounds
-        axes = [_axis(name, lo, hi, points) for name, lo, hi in zip(task.plan.free_names, low, high)]
+        axes = [grid_axis(name, lo, hi, _count(name, points)) for name, lo, hi in zip(task.plan.free_names, low, high)]
         for combo in itertools.product(*axes):
             pinned = dict(zip(task.plan.free_names, map(float, combo)))
             for stream in range(1, streams + 1):
@@ -147,6 +147,3 @@ def own_choice_jobs(tasks: Sequence[EpisodeTask], table: pd.DataFrame, mode: str
 def _count(name: str, points: int | Mapping[str, int]) -> int:
     return points if isinstance(points, int) else points.get(name, DEFAULT_POINTS)
 
-
-def _axis(name: str, low: float, high: float, points: int | Mapping[str, int]) -> np.ndarray:
-    return grid_axis(name, low, high, _count(name, points))
