@@ -20,6 +20,10 @@ leaf lookup per tree, no per-call input validation):
   (0.01). Only the executions are synthetic (see ``kitchen_family.py``). 10 instances (its
   objective costs what the real one costs); gap to the best of all, including a large GA.
 
+Each family runs its optimizers with the settings of the scenario it stands for (its YAML's
+``optimizer_settings``: ``soccer_approach_dribble`` for soccer_2d and chain_12d,
+``kitchen_two_cups`` for kitchen), as the pipeline runs them.
+
 Usage: ``python benchmarks/bench_optimizers.py [--optimizers genetic,cmaes] [--instances 30]
 [--problems soccer_2d,chain_12d,kitchen]``
 """
@@ -30,9 +34,11 @@ import argparse
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
+from pathlib import Path
 from typing import Any
 
 import numpy as np
+from omegaconf import OmegaConf
 from kitchen_family import KitchenModels, belief, kitchen_objective, kitchen_plan
 from sklearn.tree import DecisionTreeClassifier, DecisionTreeRegressor
 
@@ -224,6 +230,15 @@ def reference_optimizers() -> list[BaseOptimizer]:
 GRID = GridOptimizer(points_per_dim=401, max_points=200_000)  # the soccer_2d reference (draws nothing from its rng)
 
 
+SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
+
+
+def scenario_settings(scenario: str) -> dict[str, dict[str, Any]]:
+    """The optimizer settings a scenario runs its refinement with (its ``optimizer_settings``),
+    so that a family is timed as the pipeline runs it."""
+    return OmegaConf.to_container(OmegaConf.load(SCENARIOS / f"{scenario}.yaml").get("optimizer_settings", {}))
+
+
 @dataclass(frozen=True)
 class Family:
     """A problem family: how to draw an instance, how many, the optimizers' settings for it (as a
@@ -249,9 +264,10 @@ def families(instances: int | None) -> dict[str, Family]:
         return Problem("kitchen", objective, bounds)
 
     out = {
-        "soccer_2d": Family(lambda rng: soccer_2d(models, rng), reference=lambda: [GRID], reference_kind="grid 401^2"),
-        "chain_12d": Family(lambda rng: chain_12d(models, rng)),
-        "kitchen": Family(kitchen, instances=10, settings={"genetic": {"tol": 0.01}},  # = scenarios/kitchen_two_cups.yaml
+        "soccer_2d": Family(lambda rng: soccer_2d(models, rng), settings=scenario_settings("soccer_approach_dribble"),
+                            reference=lambda: [GRID], reference_kind="grid 401^2"),
+        "chain_12d": Family(lambda rng: chain_12d(models, rng), settings=scenario_settings("soccer_approach_dribble")),
+        "kitchen": Family(kitchen, instances=10, settings=scenario_settings("kitchen_two_cups"),
                           reference=lambda: [GeneticOptimizer(population_size=300, max_generations=250, patience=60, tol=0.001)],
                           reference_kind="best of all incl. a large-budget GA"),
     }
