@@ -14,17 +14,26 @@ control tick; an arm gets its joint torques set at every substep. It steps the s
 scene (``OWN_SCENE``): dribble_ball's with the ball held at the bar, reach's with the arm
 inside its range; the earlier baseline (ball parked away, arm pushed into its end stops) is
 printed after the table.
-``skill/raw`` is the skill's rate on one core over the raw rate (measured before and after
-the skill's 1-worker run, averaged); ``x1 worker`` is the throughput over one worker's.
+The raw baseline makes its calls as the worlds make theirs (``SimWorld.step_physics``,
+``set_base_velocity``, ``in_contact``: the client id passed positionally).
+``skill/raw`` is the skill's rate on one core over the raw rate, both measured in alternating
+rounds (``--rounds``; each raw round steps as many simulated seconds as the skill's round
+before it ran, in fresh scenes of ``RAW_SCENE_S``), so that a change in the machine's load meanwhile falls on both alike;
+``x1 worker`` is the throughput over one worker's. ``cpu skill/raw`` is the same ratio in this
+process's CPU seconds (one worker runs in this process), which time stolen by other load on the
+host does not inflate.
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import tempfile
 import time
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Callable
 
 from hydra import compose, initialize_config_dir
 from hydra.utils import instantiate
@@ -44,6 +53,9 @@ ground and the hold constraint make a physics step ~1.7x as costly as with the b
 The arm's 0.1 Nm drove it into its end stops within a second, where the joint-limit
 constraints make a step ~1.2x as costly as anywhere in the range reach moves in; it now gets
 zero torques."""
+RAW_SCENE_S = 60.0
+"""Simulated seconds of one raw scene: longer, it stops being the skill's (dribble_ball's held
+ball no longer costs what it costs in an episode after a few minutes of circling)."""
 ROBOT_OF = {"goto_pose": "pioneer", "dribble_ball": "pioneer", "approach_ball": "pioneer", "reach": "powercube"}
 
 
@@ -53,48 +65,90 @@ def spec_for(skill: str, chunk_size: int):
     return action_specs(cfg)[skill]
 
 
-def measure(skill: str, episodes: int, workers: int) -> tuple[float, float, float]:
-    """(simulated s, wall s, simulated s per wall s) for ``episodes`` fresh episodes."""
+@dataclass(frozen=True)
+class Timing:
+    """Simulated seconds and the wall and CPU seconds they took (CPU: this process's own, which
+    other load on the host does not inflate; meaningful where the work runs in this process)."""
+
+    simulated_s: float
+    wall_s: float
+    cpu_s: float
+
+    def __add__(self, other: "Timing") -> "Timing":
+        return Timing(self.simulated_s + other.simulated_s, self.wall_s + other.wall_s, self.cpu_s + other.cpu_s)
+
+    @property
+    def rate(self) -> float:
+        """Simulated seconds per wall second."""
+        return self.simulated_s / self.wall_s
+
+    @property
+    def cpu_rate(self) -> float:
+        """Simulated seconds per CPU second of this process."""
+        return self.simulated_s / self.cpu_s
+
+
+def timed(run: Callable[[], float]) -> Timing:
+    """``run()`` (returning the simulated seconds it stepped), timed."""
+    wall, cpu = time.perf_counter(), time.process_time()
+    simulated = run()
+    return Timing(simulated, time.perf_counter() - wall, time.process_time() - cpu)
+
+
+def measure(skill: str, episodes: int, workers: int) -> Timing:
+    """``episodes`` fresh episodes collected on ``workers`` (one: in this process)."""
     spec = spec_for(skill, chunk_size=max(1, episodes // (2 * workers)))
     with tempfile.TemporaryDirectory() as data_dir:
-        started = time.perf_counter()
-        frame = collect(spec.collection, "train", episodes, data_dir, LocalExecutor(workers), show_progress=False)
-        wall = time.perf_counter() - started
-    simulated = float(frame["duration_s"].sum())
-    return simulated, wall, simulated / wall
+        return timed(lambda: float(collect(spec.collection, "train", episodes, data_dir, LocalExecutor(workers),
+                                           show_progress=False)["duration_s"].sum()))
 
 
-def raw_physics_rate(skill: str, sim_seconds: float = 60.0, own_scene: bool = True) -> float:
-    """Simulated seconds per wall second of the skill's world stepped without a controller
-    (in the skill's scene, see ``OWN_SCENE``; ``own_scene=False``: the earlier baseline)."""
+def one_worker_and_raw(skill: str, episodes: int, rounds: int) -> tuple[Timing, Timing]:
+    """The skill on one worker and its raw physics, in ``rounds`` alternating rounds of
+    ``episodes / rounds`` episodes and as many simulated seconds of raw physics."""
+    per_round = max(1, math.ceil(episodes / rounds))
+    skill_total = raw_total = Timing(0.0, 0.0, 0.0)
+    for _ in range(rounds):
+        one = measure(skill, per_round, 1)
+        skill_total += one
+        left = one.simulated_s
+        while left > 0:  # the scene stays the skill's for a minute (then e.g. the held ball drifts off)
+            raw_total += raw_physics(skill, sim_seconds=min(left, RAW_SCENE_S))
+            left -= RAW_SCENE_S
+    return skill_total, raw_total
+
+
+def raw_physics(skill: str, sim_seconds: float = 60.0, own_scene: bool = True) -> Timing:
+    """``sim_seconds`` of the skill's world stepped without a controller (in the skill's scene,
+    see ``OWN_SCENE``; ``own_scene=False``: the earlier baseline), timed."""
     spec = spec_for(skill, chunk_size=1).collection
     world = instantiate(dict(spec.world), _convert_="all")
     if own_scene and skill == "dribble_ball":
         actor = instantiate(dict(spec.skill), _convert_="all")
         actor.reset_to(world, dict.fromkeys(actor.parameter_names, 0.0))  # at rest at the origin, the ball at the bar
-    c, n_sub = world.client, world.substeps_per_control
+    n_sub = world.substeps_per_control
     ticks = int(sim_seconds * world.control_hz)
     try:
-        started = time.perf_counter()
+        wall, cpu = time.perf_counter(), time.process_time()
         if hasattr(world, "robot_id"):  # a mobile base (the soccer field: with its ball)
             ball = getattr(world, "ball_id", None)
             for _ in range(ticks):
                 for _ in range(n_sub):
-                    c.resetBaseVelocity(world.robot_id, (0.3, 0.0, 0.0), (0.0, 0.0, 0.2))
+                    world.set_base_velocity(world.robot_id, (0.3, 0.0, 0.0), (0.0, 0.0, 0.2))
                     world.step_physics()
                 if ball is not None:
                     world.in_contact(world.robot_id, ball)
         else:  # an arm
             torque_nm = [0.0, 0.0] if own_scene else [0.1, 0.1]
             for _ in range(ticks):
-                c.getJointStates(world.arm, world.joint_indices)
+                world.joint_states()
                 for _ in range(n_sub):
-                    c.setJointMotorControlArray(world.arm, world.joint_indices, c.TORQUE_CONTROL, forces=torque_nm)
+                    world.set_joint_torques(torque_nm)
                     world.step_physics()
-        wall = time.perf_counter() - started
+        wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
     finally:
         world.close()
-    return ticks / world.control_hz / wall
+    return Timing(ticks / world.control_hz, wall, cpu)
 
 
 def main() -> None:
@@ -102,27 +156,26 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=200, help="per skill and worker count")
     parser.add_argument("--skills", default="goto_pose,dribble_ball,approach_ball,reach")
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="the 'all cores' worker count")
+    parser.add_argument("--rounds", type=int, default=4, help="alternating rounds of the 1-worker and raw runs")
     args = parser.parse_args()
     skills = args.skills.split(",")
     if args.workers > 1:  # the worker processes start once per run, not once per skill
-        _, wall, _ = measure(skills[0], 2 * args.workers, args.workers)
-        print(f"start-up of {args.workers} worker processes (imports, first world; once per run, not in the rates below): {wall:.1f} s")
+        startup = measure(skills[0], 2 * args.workers, args.workers)
+        print(f"start-up of {args.workers} worker processes (imports, first world; once per run, not in the rates below): {startup.wall_s:.1f} s")
     print(f"{'skill':<15}{'workers':>8}{'episodes':>9}{'sim s':>9}{'wall s':>8}{'sim-s/s':>9}{'per core':>9}"
-          f"{'raw s/s':>9}{'skill/raw':>10}{'x1 worker':>10}")
+          f"{'raw s/s':>9}{'skill/raw':>10}{'x1 worker':>10}{'cpu skill/raw':>14}")
     earlier = {}
     for skill in skills:
-        raw_before = raw_physics_rate(skill)
-        one = measure(skill, args.episodes, 1)
-        raw = 0.5 * (raw_before + raw_physics_rate(skill))  # around the 1-worker run: the load may change
-        one_worker = one[2]
+        one, raw = one_worker_and_raw(skill, args.episodes, args.rounds)
         for workers in sorted({1, args.workers}):
-            simulated, wall, rate = one if workers == 1 else measure(skill, args.episodes, workers)
-            print(f"{skill:<15}{workers:>8}{args.episodes:>9}{simulated:>9.0f}{wall:>8.1f}{rate:>9.0f}{rate / workers:>9.0f}"
-                  f"{raw:>9.0f}{rate / workers / raw:>10.2f}{rate / one_worker:>10.2f}")
+            t = one if workers == 1 else measure(skill, args.episodes, workers)
+            cpu = f"{one.cpu_rate / raw.cpu_rate:>14.2f}" if workers == 1 else ""
+            print(f"{skill:<15}{workers:>8}{args.episodes:>9}{t.simulated_s:>9.0f}{t.wall_s:>8.1f}{t.rate:>9.0f}{t.rate / workers:>9.0f}"
+                  f"{raw.rate:>9.0f}{t.rate / workers / raw.rate:>10.2f}{t.rate / one.rate:>10.2f}{cpu}")
         if skill in OWN_SCENE:
-            earlier[skill] = (raw_physics_rate(skill, own_scene=False), one_worker)
-    for skill, (raw, rate) in earlier.items():
-        print(f"{skill}: raw with {OWN_SCENE[skill]} (the earlier baseline) {raw:.0f} s/s, skill/raw against it {rate / raw:.2f}")
+            earlier[skill] = (raw_physics(skill, own_scene=False).rate, one.rate)
+    for skill, (raw_rate, rate) in earlier.items():
+        print(f"{skill}: raw with {OWN_SCENE[skill]} (the earlier baseline) {raw_rate:.0f} s/s, skill/raw against it {rate / raw_rate:.2f}")
 
 if __name__ == "__main__":
     main()

@@ -16,11 +16,14 @@ model. Noise (on by default, every draw from the ``rng`` the caller passes):
 
 from __future__ import annotations
 
+import functools
 from importlib import resources
 from typing import Mapping, Sequence
 
 import numpy as np
+import pybullet as p
 
+from hri_pipeline.sim.normals import NormalStream
 from hri_pipeline.sim.world import SimWorld
 
 JOINT_NAMES: tuple[str, str] = ("q1", "q2")
@@ -121,11 +124,10 @@ class PowerCubeArmWorld(SimWorld):
         self.client.setJointMotorControlArray(
             self.arm, self.joint_indices, self.client.VELOCITY_CONTROL, forces=[0.0, 0.0]
         )
-        # bound pybullet calls and plain-float copies for the per-tick hot path
-        self._get_joint_states = self.client.getJointStates
-        self._set_motor = self.client.setJointMotorControlArray
-        self._inverse_dynamics = self.client.calculateInverseDynamics
-        self._torque_mode = self.client.TORQUE_CONTROL
+        # bound pybullet calls (the client id positional where pybullet takes it so) and
+        # plain-float copies for the per-tick hot path
+        self.joint_states = functools.partial(p.getJointStates, self.arm, self.joint_indices, self.client_id)
+        """The two joints' pybullet states (position, velocity, reaction forces, applied torque)."""
         self._tau_max = self.torque_max_nm.tolist()
         self._damping = self.joint_damping_nms.tolist()
         self._tau_noise = self.torque_noise_nm.tolist()
@@ -150,8 +152,13 @@ class PowerCubeArmWorld(SimWorld):
 
     def joint_state(self) -> tuple[np.ndarray, np.ndarray]:
         """True joint positions (rad) and velocities (rad/s)."""
-        states = self._get_joint_states(self.arm, self.joint_indices)
+        states = self.joint_states()
         return np.array([s[0] for s in states]), np.array([s[1] for s in states])
+
+    def set_joint_torques(self, torques_nm: Sequence[float]) -> None:
+        """Command the two joints' motor torques for the next physics step."""
+        p.setJointMotorControlArray(self.arm, self.joint_indices, p.TORQUE_CONTROL, forces=torques_nm,
+                                    physicsClientId=self.client_id)
 
     def measure_joints(self, rng: np.random.Generator) -> tuple[list[float], list[float]]:
         """Encoder reading: positions (rad) and velocity estimates (rad/s) with sensor noise.
@@ -162,7 +169,7 @@ class PowerCubeArmWorld(SimWorld):
 
     def _read_joints(self, noise: Sequence[float] | None) -> tuple[list[float], list[float]]:
         """The joint reading plus ``noise`` (four standard normals: q1, q2, qd1, qd2; None: ideal)."""
-        s1, s2 = self._get_joint_states(self.arm, self.joint_indices)
+        s1, s2 = self.joint_states()
         q1, qd1, q2, qd2 = s1[0], s1[1], s2[0], s2[1]
         self._read_at = (self._physics_steps, qd1, qd2)  # _apply_torque's damping needs these too
         if noise is None:
@@ -187,7 +194,7 @@ class PowerCubeArmWorld(SimWorld):
     ) -> list[float]:
         """Joint torques (Nm) producing ``qdd_radps2`` at (q, qd): the rigid-body model only
         (no friction, no disturbance)."""
-        return list(self._inverse_dynamics(self.arm, q_rad, qd_radps, qdd_radps2))
+        return list(p.calculateInverseDynamics(self.arm, q_rad, qd_radps, qdd_radps2, 0, self.client_id))  # flags 0: the default
 
     def step_torque(self, torque_nm: Sequence[float], rng: np.random.Generator) -> None:
         """Apply ``torque_nm`` for one control period (zero-order hold over the physics substeps):
@@ -195,14 +202,15 @@ class PowerCubeArmWorld(SimWorld):
         self._apply_torque(torque_nm, rng.standard_normal(2).tolist() if self.noise else None)
 
     def step_and_measure(
-        self, torque_nm: Sequence[float], rng: np.random.Generator
+        self, torque_nm: Sequence[float], normals: NormalStream
     ) -> tuple[list[float], list[float]]:
-        """``step_torque`` then ``measure_joints`` (one control tick of a torque loop), with the
-        tick's six noise draws taken in one call: the same numbers, in the same order."""
+        """``step_torque`` then ``measure_joints`` (one control tick of a torque loop), the
+        tick's six noise draws taken from ``normals`` (a stream of the episode's generator):
+        the same numbers, in the same order."""
         if not self.noise:
             self._apply_torque(torque_nm, None)
             return self._read_joints(None)
-        noise = rng.standard_normal(6).tolist()
+        noise = normals.take(6)
         self._apply_torque(torque_nm, noise[:2])
         return self._read_joints(noise[2:])
 
@@ -218,10 +226,10 @@ class PowerCubeArmWorld(SimWorld):
         if read is not None and read[0] == self._physics_steps:  # measured since the last step
             qd1, qd2 = read[1], read[2]
         else:
-            s1, s2 = self._get_joint_states(self.arm, self.joint_indices)
+            s1, s2 = self.joint_states()
             qd1, qd2 = s1[1], s2[1]
         forces = [t1 - self._damping[0] * qd1, t2 - self._damping[1] * qd2]
         self.add_energy((abs(t1 * qd1) + abs(t2 * qd2)) * self.dt_control_s)  # the motors' work (sim.energy), held over the period
         for _ in range(self.substeps_per_control):
-            self._set_motor(self.arm, self.joint_indices, self._torque_mode, forces=forces)
+            self.set_joint_torques(forces)
             self.step_physics()

@@ -119,6 +119,10 @@ class DrivenWorld(Protocol):
 
     def step_physics(self) -> None: ...
 
+    def base_pose(self, body: int) -> tuple[Sequence[float], Sequence[float]]: ...
+
+    def set_base_velocity(self, body: int, linear: Sequence[float], angular: Sequence[float]) -> None: ...
+
     def add_energy(self, joules: float) -> None: ...
 
 
@@ -140,8 +144,7 @@ def drive_base(
     ``contact`` (optional) is queried after each substep until it first returns True; the
     return value is whether it did during this period (False without a check)."""
     actuator.command(v_mps, omega_radps, rng)
-    c = world.client
-    pose_of, set_velocity = c.getBasePositionAndOrientation, c.resetBaseVelocity  # type: ignore[attr-defined]
+    pose_of, set_velocity = world.base_pose, world.set_base_velocity
     add_energy, step = world.add_energy, world.step_physics
     touched = False
     for v, omega, work_j in actuator.ramp(world.substeps_per_control, world.dt_physics_s):
@@ -152,5 +155,5 @@ def drive_base(
         if contact is not None and not touched:
             touched = contact()
     if sensor is not None and sensor.active:
-        sensor.record(planar_state(c, body_id), rng)
+        sensor.record(planar_state(world.client, body_id), rng)
     return touched

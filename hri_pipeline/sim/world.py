@@ -16,13 +16,14 @@ import ctypes
 import functools
 import os
 import sys
-from typing import Callable, Iterator, Sequence
+from typing import Iterator, Sequence
 
 import pybullet as p
 import pybullet_data
 from pybullet_utils.bullet_client import BulletClient
 
-SubstepCallback = Callable[[int], None]
+ALL_LINKS = -2
+"""``getContactPoints``' link index for "any link" (its default)."""
 
 
 @contextlib.contextmanager
@@ -85,6 +86,9 @@ class SimWorld:
         self.control_hz = float(control_hz)
         self.substeps_per_control = int(round(substeps))
         self.client = new_client(gui)
+        self.client_id: int = self.client._client
+        """The client's id, for the per-substep calls below: pybullet's functions with the id
+        passed positionally cost ~0.5 us less a call than through the client's keyword binding."""
         self.client.setAdditionalSearchPath(pybullet_data.getDataPath())
         self.client.setPhysicsEngineParameter(
             fixedTimeStep=self.dt_physics_s, deterministicOverlappingPairs=1
@@ -128,16 +132,16 @@ class SimWorld:
     # -- stepping --------------------------------------------------------------------------
     def step_physics(self) -> None:
         """Advance physics by one substep and the clock by ``dt_physics_s``."""
-        self.client.stepSimulation()
+        p.stepSimulation(self.client_id)
         self._physics_steps += 1
 
-    def step_control(self, per_substep: SubstepCallback | None = None) -> None:
-        """Advance one control period; ``per_substep(i)`` runs before each physics substep ``i``
-        (e.g. to drive a base with ``resetBaseVelocity``, or to query contacts)."""
-        for i in range(self.substeps_per_control):
-            if per_substep is not None:
-                per_substep(i)
-            self.step_physics()
+    def base_pose(self, body: int) -> tuple[Sequence[float], Sequence[float]]:
+        """A body's base position and xyzw orientation (read every substep by a driven base)."""
+        return p.getBasePositionAndOrientation(body, self.client_id)
+
+    def set_base_velocity(self, body: int, linear: Sequence[float], angular: Sequence[float]) -> None:
+        """Set a body's base velocity (every substep of a driven base)."""
+        p.resetBaseVelocity(body, linear, angular, self.client_id)
 
     # -- state -----------------------------------------------------------------------------
     def mark_baseline(self) -> None:
@@ -167,7 +171,7 @@ class SimWorld:
 
     def in_contact(self, body_a: int, body_b: int) -> bool:
         """Whether the two bodies have a contact point after the last physics step."""
-        return len(self.client.getContactPoints(body_a, body_b)) > 0
+        return len(p.getContactPoints(body_a, body_b, ALL_LINKS, ALL_LINKS, self.client_id)) > 0
 
     # -- lifetime --------------------------------------------------------------------------
     def close(self) -> None:

@@ -16,6 +16,7 @@ from typing import Mapping
 import numpy as np
 
 from hri_pipeline.sim.arm import JOINT_NAMES, PowerCubeArmWorld
+from hri_pipeline.sim.normals import NormalStream
 from hri_pipeline.skills.base import FAILURE_TIMEOUT, FAILURE_UNREACHABLE, Outcome, check_params
 from hri_pipeline.skills.joint_trajectory import JointTrajectory, plan_synchronised
 
@@ -105,24 +106,25 @@ class Reach:
         integral1 = integral2 = 0.0
         world.reset_energy()
         rows: list[list[float]] | None = [] if record_trajectory else None
-        for k in range(n_ticks + 1):
-            if rows is not None:
-                rows.append([k * dt, *q, *qd])
-            if self._arrived(q, qd, q_goal, qd_goal):
-                return self._outcome(k * dt, None, q, qd, rows, world.energy_j)
-            if k == n_ticks:
-                break
-            if k == len(reference):
-                reference += self._reference(world, plan, ticks_s[k : k + _REFERENCE_BLOCK_TICKS])
-            q1_ref, q2_ref, qd1_ref, qd2_ref, qdd1_ref, qdd2_ref = reference[k]
-            e1, e2 = q1_ref - q[0], q2_ref - q[1]  # the two joints spelt out: this runs every tick
-            integral1 += e1 * dt
-            integral2 += e2 * dt
-            qdd_cmd = [
-                qdd1_ref + kp * e1 + kd * (qd1_ref - qd[0]) + ki * integral1,
-                qdd2_ref + kp * e2 + kd * (qd2_ref - qd[1]) + ki * integral2,
-            ]
-            q, qd = world.step_and_measure(world.inverse_dynamics(q, qd, qdd_cmd), rng)
+        with NormalStream(rng) as normals:  # the ticks' noise, as if drawn tick by tick
+            for k in range(n_ticks + 1):
+                if rows is not None:
+                    rows.append([k * dt, *q, *qd])
+                if self._arrived(q, qd, q_goal, qd_goal):
+                    return self._outcome(k * dt, None, q, qd, rows, world.energy_j)
+                if k == n_ticks:
+                    break
+                if k == len(reference):
+                    reference += self._reference(world, plan, ticks_s[k : k + _REFERENCE_BLOCK_TICKS])
+                q1_ref, q2_ref, qd1_ref, qd2_ref, qdd1_ref, qdd2_ref = reference[k]
+                e1, e2 = q1_ref - q[0], q2_ref - q[1]  # the two joints spelt out: this runs every tick
+                integral1 += e1 * dt
+                integral2 += e2 * dt
+                qdd_cmd = [
+                    qdd1_ref + kp * e1 + kd * (qd1_ref - qd[0]) + ki * integral1,
+                    qdd2_ref + kp * e2 + kd * (qd2_ref - qd[1]) + ki * integral2,
+                ]
+                q, qd = world.step_and_measure(world.inverse_dynamics(q, qd, qdd_cmd), normals)
         return self._outcome(n_ticks * dt, FAILURE_TIMEOUT, q, qd, rows, world.energy_j)
 
     # -- helpers ---------------------------------------------------------------------------

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from hri_pipeline.sim.arm import PowerCubeArmWorld
+from hri_pipeline.sim.normals import NormalStream
 
 
 @pytest.fixture(scope="module")
@@ -109,7 +110,8 @@ def test_end_stops_hold_a_joint_driven_into_them(world):
 
 
 def test_step_and_measure_is_step_torque_then_measure_joints(world):
-    """One generator call per tick draws the same numbers as the two calls it replaces."""
+    """The ticks' noise from a stream of the generator is what the two calls per tick draw, and
+    the generator ends where they leave it."""
     outcomes = []
     for combined in (False, True):
         rng = np.random.default_rng(11)
@@ -117,10 +119,12 @@ def test_step_and_measure_is_step_torque_then_measure_joints(world):
         world.reset_energy()
         world.begin_episode(rng)
         readings = [world.measure_joints(rng)]
-        for torque in ([0.4, -0.1], [-0.2, 0.05], [0.0, 0.1]):
-            if combined:
-                readings.append(world.step_and_measure(torque, rng))
-            else:
+        torques = ([0.4, -0.1], [-0.2, 0.05], [0.0, 0.1])
+        if combined:
+            with NormalStream(rng, block=4) as normals:  # a block smaller than a tick's draws, refilled
+                readings += [world.step_and_measure(torque, normals) for torque in torques]
+        else:
+            for torque in torques:
                 world.step_torque(torque, rng)
                 readings.append(world.measure_joints(rng))
         outcomes.append((readings, world.energy_j, rng.random()))
