@@ -135,10 +135,16 @@ class ExecutionPlan:
     def n_subgoals(self) -> int:
         return sum(self.inserted)
 
-    def with_subgoal(self, step: int, spec: SubgoalSpec, skill_parameters: Sequence[str]) -> "ExecutionPlan":
+    def with_subgoal(self, step: int, spec: SubgoalSpec, skill_parameters: Sequence[str],
+                     model: str | None = None) -> "ExecutionPlan":
         """A subgoal inserted before ``step``: the new leg starts where ``step`` started, and
-        ``step`` (now one later) starts at the subgoal."""
+        ``step`` (now one later) starts at the subgoal, predicted by ``model`` (None: by its
+        skill's models)."""
         plan = insert_subgoal(self.plan, step, spec, skill_parameters)
+        if model is not None:
+            steps = list(plan.steps)
+            steps[step + 1] = replace(steps[step + 1], model=model)
+            plan = replace(plan, steps=tuple(steps))
         inserted = self.inserted[:step] + (True, self.inserted[step]) + self.inserted[step + 1 :]
         from_subgoal = self.from_subgoal[:step] + (self.from_subgoal[step], True) + self.from_subgoal[step + 1 :]
         return ExecutionPlan(plan, inserted, from_subgoal)

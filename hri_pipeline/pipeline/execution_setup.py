@@ -18,7 +18,9 @@ from hri_pipeline.pipeline.failure_models import TrainedClassifier, ensure_failu
 from hri_pipeline.pipeline.modes import Assertion, Mode
 from hri_pipeline.pipeline.planning_stage import plan_task
 from hri_pipeline.pipeline.refinement import Predictor, Validity
-from hri_pipeline.pipeline.scenario_settings import DURATION_ONLY, AssertionSettings, CheckSettings, ExecutionScenario
+from hri_pipeline.pipeline.scenario_settings import (
+    DURATION_ONLY, AssertionSettings, CheckSettings, ExecutionScenario, ModelSettings, subgoal_model_key,
+)
 from hri_pipeline.pipeline.tasks import EpisodeTask, bound_plan, flatten_belief, letter_plan, letter_waypoints, sample_beliefs
 
 
@@ -89,21 +91,37 @@ def trained_for(ctx: RunContext, s: ExecutionScenario, skills: Sequence[str],
     criterion's models) and the feature space it predicts with: ``models`` may let one
     action's model predict another skill (approach_ball is goto_pose towards the ball) with
     feature overrides."""
+    return {skill: _trained(ctx, skill, s.models.get(skill), ensure) for skill in skills}
+
+
+def _trained(ctx: RunContext, skill: str, entry: ModelSettings | None,
+             ensure: Callable[[RunContext, Any], TrainedModel]) -> tuple[TrainedModel, Any]:
+    """The model that predicts ``skill`` (``entry``: another action's, with feature overrides)
+    and its feature space."""
+    trained = ensure(ctx, ctx.action(entry.action if entry else skill))
+    features = trained.features
+    if entry is not None and entry.features:
+        features = instantiate({**dict(ctx.action(trained.action).features), **dict(entry.features)}, _convert_="all")
+    return trained, features
+
+
+def subgoal_predictors(ctx: RunContext, s: ExecutionScenario,
+                       ensure: Callable[[RunContext, Any], TrainedModel] = ensure_duration_model) -> dict[str, Predictor]:
+    """The predictors of steps that start at an asserted subgoal, by key (``s.subgoal_models``);
+    they are not refitted online."""
     out = {}
-    for skill in skills:
-        entry = s.models.get(skill)
-        trained = ensure(ctx, ctx.action(entry.action if entry else skill))
-        features = trained.features
-        if entry is not None and entry.features:
-            features = instantiate({**dict(ctx.action(trained.action).features), **dict(entry.features)}, _convert_="all")
-        out[skill] = (trained, features)
+    for key, entry in s.subgoal_models().items():
+        model, features = _trained(ctx, key, entry, ensure)
+        out[key] = model.predictor(features)
     return out
 
 
 def predictors_for(ctx: RunContext, s: ExecutionScenario, skills: Sequence[str],
                    ensure: Callable[[RunContext, Any], TrainedModel] = ensure_duration_model) -> dict[str, Predictor]:
-    """Duration predictor per skill (``ensure``: another criterion's models), see ``trained_for``."""
-    return {skill: trained.predictor(features) for skill, (trained, features) in trained_for(ctx, s, skills, ensure).items()}
+    """Duration predictor per skill (``ensure``: another criterion's models), see ``trained_for``,
+    and of the steps that start at asserted subgoals (``subgoal_predictors``)."""
+    own = {skill: trained.predictor(features) for skill, (trained, features) in trained_for(ctx, s, skills, ensure).items()}
+    return {**own, **subgoal_predictors(ctx, s, ensure)}
 
 
 CRITERION_MODELS: dict[str, Callable[[RunContext, Any], TrainedModel]] = {
@@ -154,7 +172,8 @@ def _guard(models: Mapping[str, TrainedClassifier], check: CheckSettings, priced
     return models[check.model].guard(check, priced)
 
 
-def _assertion(ctx: RunContext, a: AssertionSettings, models: Mapping[str, TrainedClassifier], priced: bool) -> Assertion:
+def _assertion(ctx: RunContext, name: str, a: AssertionSettings, models: Mapping[str, TrainedClassifier],
+               priced: bool) -> Assertion:
     leg = a.leg_subgoal
     return Assertion(
         before=a.before,
@@ -164,6 +183,7 @@ def _assertion(ctx: RunContext, a: AssertionSettings, models: Mapping[str, Train
         leg_parameters=skill_parameters(ctx, leg.skill) if leg is not None else (),
         leg_subgoals=a.leg_subgoals,
         checks_from_subgoal={skill: _guard(models, c, priced) for skill, c in a.checks_from_subgoal.items()},
+        models_from_subgoal={skill: subgoal_model_key(name, skill) for skill in a.models_from_subgoal},
         starts=dict(a.starts),
     )
 
@@ -174,7 +194,7 @@ def build_modes(ctx: RunContext, s: ExecutionScenario, models: Mapping[str, Trai
     for name, m in s.modes.items():
         priced = m.failures == "priced"
         checks = {skill: _guard(models, c, priced) for skill, c in s.checks.items()}
-        assertion = _assertion(ctx, s.assertions[m.assertion], models, priced) if m.assertion else None
+        assertion = _assertion(ctx, m.assertion, s.assertions[m.assertion], models, priced) if m.assertion else None
         modes[name] = Mode(name, m.parameters, checks, assertion, m.value, m.risk_over_greedy_s)
     return modes
 

@@ -52,8 +52,15 @@ class Assertion:
     leg_subgoals: int = 1
     checks_from_subgoal: Mapping[str, Validity] = field(default_factory=dict)
     """Skill -> a further check of a step that starts at an asserted subgoal."""
+    models_from_subgoal: Mapping[str, str] = field(default_factory=dict)
+    """Skill -> the predictors (by key) of a step of it that starts at an asserted subgoal."""
     starts: Mapping[str, int] = field(default_factory=dict)
     """Guarded-step parameter -> grid points of the decisions made pinned (see the module)."""
+
+    def model_from_subgoal(self, plan: ExecutionPlan, step: int) -> str | None:
+        """The predictors of ``step`` once it starts at a subgoal asserted before it (None: its
+        skill's)."""
+        return self.models_from_subgoal.get(plan.plan.steps[step].skill)
 
     def start_points(self, plan: ExecutionPlan, step: int, pinned: Mapping[str, float]) -> list[dict[str, float]]:
         """The grid of pinned values for a decision at ``step`` where ``step`` is an asserted leg
@@ -154,12 +161,12 @@ class Mode:
             first = refine(current, False, fixed)
             if passing(current, first):
                 return current, first
-            current = current.with_subgoal(step, a.subgoal, a.subgoal_parameters)
+            current = current.with_subgoal(step, a.subgoal, a.subgoal_parameters, a.model_from_subgoal(current, step))
             for _ in range(a.leg_subgoals if a.leg_subgoal is not None else 0):
                 leg = refine(current, False, fixed)
                 if passing(current, leg):
                     return current, leg
-                current = current.with_subgoal(step, a.leg_subgoal, a.leg_parameters)
+                current = current.with_subgoal(step, a.leg_subgoal, a.leg_parameters, a.model_from_subgoal(current, step))
             return current, refine(current, True, fixed)
 
         joint = decide(pinned)

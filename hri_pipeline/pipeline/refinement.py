@@ -81,7 +81,7 @@ class ChainObjective:
     """Which check runs first (learned from this objective's calls; see ``CheckOrder``)."""
 
     def __post_init__(self) -> None:
-        missing = sorted({self.plan.steps[k].skill for k in self.steps} - set(self.predictors))
+        missing = sorted({self.plan.steps[k].predicted_by for k in self.steps} - set(self.predictors))
         if missing:
             raise KeyError(f"no duration model for skills {missing} of the plan")
         if self.checks and len(self.checks) != len(self.plan.steps):
@@ -134,12 +134,12 @@ class ChainObjective:
         rows = np.flatnonzero(ok)
         out = np.full((n, len(self.steps)), np.inf)
         at = {k: j for j, k in enumerate(self.steps)}
-        for predictor, ks in _groups(self.steps, lambda k: self.predictors[self.plan.steps[k].skill], columns):
+        for predictor, ks in _groups(self.steps, lambda k: self.predictors[self.plan.steps[k].predicted_by], columns):
             if not len(rows):
                 break
             predicted = np.asarray(predictor(_stacked([_rows(columns[k], rows, n) for k in ks])), dtype=float)
             if not np.all(np.isfinite(predicted)):
-                raise ValueError(f"duration model of {self.plan.steps[ks[0]].skill!r} predicted non-finite values")
+                raise ValueError(f"duration model of {self.plan.steps[ks[0]].predicted_by!r} predicted non-finite values")
             out[rows[:, None], [at[k] for k in ks]] = predicted.reshape(len(ks), len(rows)).T
         return out, risk_s
 

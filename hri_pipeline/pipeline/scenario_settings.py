@@ -136,6 +136,11 @@ class TaskSettings:
             raise ValueError("task.pddl needs task.belief_sampler and task.example_belief")
 
 
+def subgoal_model_key(assertion: str, skill: str) -> str:
+    """The key of the predictors of ``skill``'s steps that start at a subgoal of ``assertion``."""
+    return f"{skill}@{assertion}"
+
+
 @dataclass(frozen=True)
 class ModelSettings:
     """The duration model that predicts a skill: another action's model (``approach_ball`` is
@@ -166,7 +171,8 @@ class AssertionSettings:
     such a step that passes its failure checks, a ``subgoal`` is inserted before it; when the
     leg to that subgoal has no passing choice either, up to ``leg_subgoals`` more subgoals
     (``leg_subgoal``) are inserted before the leg. A step that starts at an asserted subgoal
-    must also pass ``checks_from_subgoal`` (models learned at such starts). ``starts``: points
+    must also pass ``checks_from_subgoal`` (models learned at such starts), and its duration is
+    predicted by ``models_from_subgoal`` where that names its skill. ``starts``: points
     per free parameter of the guarded step (by its parameter name, e.g. ``{phi_g: 16, v_g: 4}``)
     of a grid from which a decision that asserts a subgoal is also made (``modes.Assertion``)."""
 
@@ -175,7 +181,14 @@ class AssertionSettings:
     leg_subgoal: SubgoalSpec | None = None
     leg_subgoals: int = bounded(NON_NEGATIVE, 1)
     checks_from_subgoal: Mapping[str, CheckSettings] = field(default_factory=dict)
+    models_from_subgoal: Mapping[str, ModelSettings] = field(default_factory=dict)
     starts: Mapping[str, int] = bounded(Interval(1), default_factory=dict)
+
+    def __post_init__(self) -> None:
+        at_subgoals = {self.before} | ({self.subgoal.skill} if self.leg_subgoal is not None else set())
+        stray = sorted(set(self.models_from_subgoal) - at_subgoals)
+        if stray:
+            raise ValueError(f"models_from_subgoal names {stray}: only steps of {sorted(at_subgoals)} start at a subgoal here")
 
 
 @dataclass(frozen=True)
@@ -300,6 +313,12 @@ class ExecutionScenario:
         """``online``, typed (``__post_init__`` has read a bool as ``{enabled: <bool>}``)."""
         assert isinstance(self.online, OnlineSettings)
         return self.online
+
+    def subgoal_models(self) -> dict[str, ModelSettings]:
+        """The predictors of steps that start at an asserted subgoal (``models_from_subgoal``),
+        by their key (``subgoal_model_key``)."""
+        return {subgoal_model_key(name, skill): entry for name, a in self.assertions.items()
+                for skill, entry in a.models_from_subgoal.items()}
 
     def mode_objective(self, mode: str) -> dict[str, float]:
         """The criteria weights of ``mode`` (its own, else the scenario's), zero weights dropped."""

@@ -76,11 +76,19 @@ class InstantiatedStep:
     action: str
     args: tuple[str, ...]
     parameters: tuple[StepParameter, ...]
+    model: str | None = None
+    """The name of the models that predict this step (None: its skill's), e.g. an approach
+    that starts at an asserted subgoal, predicted by models learned at such starts."""
 
     def __post_init__(self) -> None:
         names = [p.name for p in self.parameters]
         if len(set(names)) != len(names):
             raise ValueError(f"step {self.index} ({self.skill}) has duplicate parameters {names}")
+
+    @property
+    def predicted_by(self) -> str:
+        """The key of this step's predictors: ``model``, else its skill."""
+        return self.model or self.skill
 
     @property
     def bound(self) -> dict[str, float]:

@@ -103,6 +103,8 @@ def test_an_action_may_name_its_own_failure_classifier():
     ("scenario.baseline=greedy", "baseline 'greedy' is not one of the modes"),
     ("+scenario.modes.with_assertion.risk_over_greedy_s=-0.1", "scenario.modes.with_assertion.risk_over_greedy_s must be >= 0"),
     ("scenario.retry_penalty_s=0", "scenario.retry_penalty_s must be > 0.0"),
+    ("+scenario.assertions.approach.models_from_subgoal={dribble_ball:{action:dribble_ball}}",
+     "models_from_subgoal names ['dribble_ball']: only steps of ['approach_ball'"),
 ])
 def test_bad_scenario_settings_are_named(override, message):
     cfg = compose_config(["robot=pioneer", "scenario=soccer_ball_approach", override])
@@ -123,3 +125,13 @@ def test_cli_scenario_on_the_wrong_robot_fails_before_work_naming_the_robot_it_n
     assert result.returncode == 2
     assert f"scenario '{scenario}' needs robot={needed}, got robot={robot}" in result.stderr
     assert not (tmp_path / "data").exists() and not (tmp_path / "mlflow.db").exists()
+
+
+def test_models_from_subgoal_are_keyed_by_skill_and_assertion():
+    cfg = compose_config(["robot=pioneer", "scenario=soccer_approach_dribble",
+                          "+scenario.assertions.approach.models_from_subgoal={approach_ball:{action:approach_ball_from_subgoal}}"])
+    scenario = load_scenario(OmegaConf.to_container(cfg.scenario, resolve=True))
+    (key, entry), = scenario.subgoal_models().items()
+    assert key == "approach_ball@approach" and entry.action == "approach_ball_from_subgoal" and not entry.features
+    plain = load_scenario(OmegaConf.to_container(compose_config(["robot=pioneer", "scenario=soccer_approach_dribble"]).scenario, resolve=True))
+    assert plain.subgoal_models() == {}  # off by default

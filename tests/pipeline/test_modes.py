@@ -39,16 +39,17 @@ def approach(x_start: float) -> InstantiatedPlan:
 
 
 def mode(assertion: bool, checks=None, leg: bool = True, **extra) -> Mode:
-    a = Assertion("approach_ball", SUBGOAL, LEG, LEG_SUBGOAL if leg else None, LEG, 1, extra.pop("from_subgoal", {}))
+    a = Assertion("approach_ball", SUBGOAL, LEG, LEG_SUBGOAL if leg else None, LEG, 1, extra.pop("from_subgoal", {}),
+                  extra.pop("models_from_subgoal", {}))
     return Mode("m", "refined", checks or {"approach_ball": from_behind, "goto_pose_near_ball": clear_leg},
                 a if assertion else None, **extra)
 
 
-def choose(m: Mode, plan: InstantiatedPlan, step: int = 0):
+def choose(m: Mode, plan: InstantiatedPlan, step: int = 0, predictors=PREDICTORS):
     def observe(skill):
         return {p: plan.steps[0].bound[p] for p in POSE[:4]}  # the robot is where the plan starts
 
-    return m.choose(ExecutionPlan.of(plan), step, PREDICTORS, GridOptimizer(points_per_dim=5), np.random.default_rng(0), {}, observe)
+    return m.choose(ExecutionPlan.of(plan), step, predictors, GridOptimizer(points_per_dim=5), np.random.default_rng(0), {}, observe)
 
 
 def test_assertion_off_runs_the_plain_plan_even_where_failure_is_predicted():
@@ -90,6 +91,27 @@ def test_a_step_starting_at_a_subgoal_must_also_pass_the_checks_learned_there():
     assert checks[0] is not None and checks[1] is not None
     plain = mode(assertion=True, from_subgoal=far_enough).step_checks(ExecutionPlan.of(approach(1.0)))
     assert plain[0] is from_behind  # the plain approach does not start at a subgoal
+
+
+def test_a_step_starting_at_a_subgoal_is_predicted_by_the_models_learned_there():
+    """Learned at subgoal starts: an approach from closer than 3 m takes 5 s longer. The plain
+    approach model (distance) puts the subgoal 2 m from the ball; this one 4 m."""
+
+    def slow_when_close(c):
+        d = distance(c)
+        return d + 5.0 * (d < 3.0)
+
+    plan, choice = choose(mode(assertion=True), approach(1.0))
+    assert plan.plan.steps[1].predicted_by == "approach_ball"
+    assert dict(zip(plan.plan.free_names, choice.values))["subgoal0.x"] == pytest.approx(-2.0)
+    learned = mode(assertion=True, models_from_subgoal={"approach_ball": "approach_ball@approach"})
+    plan, choice = choose(learned, approach(1.0), predictors={**PREDICTORS, "approach_ball@approach": slow_when_close})
+    assert [s.predicted_by for s in plan.plan.steps] == ["goto_pose_near_ball", "approach_ball@approach"]
+    assert plan.plan.steps[1].skill == "approach_ball"  # it still runs the approach
+    chosen = dict(zip(plan.plan.free_names, choice.values))
+    assert np.hypot(chosen["subgoal0.x"], chosen["subgoal0.y"]) >= 3.0
+    assert choice.predicted_s[1] == pytest.approx(slow_when_close({k: np.array([v]) for k, v in {
+        "x": chosen["subgoal0.x"], "y": chosen["subgoal0.y"], "x_g": 0.0, "y_g": 0.0}.items()})[0])
 
 
 def test_fixed_mode_fixes_the_tasks_free_parameters_clipped_into_their_ranges():

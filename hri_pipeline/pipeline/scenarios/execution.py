@@ -33,6 +33,7 @@ from hri_pipeline.pipeline.execution_setup import (
     mode_predictors,
     scenario_optimizer,
     scenario_skills,
+    subgoal_predictors,
     trained_for,
 )
 from hri_pipeline.pipeline.failure_models import TrainedClassifier
@@ -56,6 +57,7 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
     tasks = build_tasks(ctx, s)
     skills = scenario_skills(tasks, s)
     trained = trained_for(ctx, s, skills)
+    from_subgoal = subgoal_predictors(ctx, s)  # fixed, also online
     models = failure_checks(ctx, s, lambda trained: _report_failure_model(ctx, trained))
     if "evaluate" not in stages:
         return
@@ -66,6 +68,7 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
     optimizer = scenario_optimizer(ctx, s)
 
     def setup_with(durations: Mapping[str, Predictor]) -> ExecutionSetup:
+        durations = {**durations, **from_subgoal}
         own = mode_predictors(s, durations, others)
         if s.oracle.episodes and s.oracle.like in own:  # the oracle refines subgoals as its mode does
             own[ORACLE_MODE] = own[s.oracle.like]
