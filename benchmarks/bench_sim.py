@@ -18,8 +18,8 @@ The raw baseline makes its calls as the worlds make theirs (``SimWorld.step_phys
 ``set_base_velocity``, ``in_contact``: the client id passed positionally).
 ``skill/raw`` is the skill's rate on one core over the raw rate, both measured in alternating
 rounds (``--rounds``; each raw round steps as many simulated seconds as the skill's round
-before it ran, in fresh scenes of ``RAW_SCENE_S``), so that a change in the machine's load meanwhile falls on both alike;
-``x1 worker`` is the throughput over one worker's. ``cpu skill/raw`` is the same ratio in this
+before it ran, in fresh scenes of ``RAW_SCENE_S``), so that a change in the machine's load
+meanwhile falls on both alike; ``x1 worker`` is the throughput over one worker's. ``cpu skill/raw`` is the same ratio in this
 process's CPU seconds (one worker runs in this process), which time stolen by other load on the
 host does not inflate.
 """
@@ -128,8 +128,8 @@ def raw_physics(skill: str, sim_seconds: float = 60.0, own_scene: bool = True) -
         actor.reset_to(world, dict.fromkeys(actor.parameter_names, 0.0))  # at rest at the origin, the ball at the bar
     n_sub = world.substeps_per_control
     ticks = int(sim_seconds * world.control_hz)
-    try:
-        wall, cpu = time.perf_counter(), time.process_time()
+
+    def step() -> float:
         if hasattr(world, "robot_id"):  # a mobile base (the soccer field: with its ball)
             ball = getattr(world, "ball_id", None)
             for _ in range(ticks):
@@ -145,10 +145,12 @@ def raw_physics(skill: str, sim_seconds: float = 60.0, own_scene: bool = True) -
                 for _ in range(n_sub):
                     world.set_joint_torques(torque_nm)
                     world.step_physics()
-        wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
+        return ticks / world.control_hz
+
+    try:
+        return timed(step)
     finally:
         world.close()
-    return Timing(ticks / world.control_hz, wall, cpu)
 
 
 def main() -> None:
