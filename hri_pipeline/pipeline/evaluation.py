@@ -156,7 +156,7 @@ def run_with_setups(
 def outcomes_table(results: Sequence[tuple[int, str, ChainOutcome]]) -> pd.DataFrame:
     """One row per (episode, mode): total observed and predicted duration, energy spent,
     success, the first failure's cause, steps run, subgoals asserted, refinement time and
-    relaxations."""
+    relaxations (of all decisions, and of the first)."""
     rows = []
     for episode, mode, outcome in results:
         rows.append(
@@ -172,6 +172,7 @@ def outcomes_table(results: Sequence[tuple[int, str, ChainOutcome]]) -> pd.DataF
                 "subgoals": outcome.n_subgoals,
                 "refine_wall_s": float(sum(s.refine_wall_s for s in outcome.steps)),
                 "relaxations": int(sum(s.relaxations for s in outcome.steps)),
+                "first_relaxations": outcome.first_relaxations,
                 **{f"step{s.step}_{s.skill}_observed_s": s.observed_s for s in outcome.steps},
                 **{f"step{s.step}_{s.skill}_predicted_s": s.predicted_s for s in outcome.steps},
                 **{f"step{s.step}_{s.skill}_observed_j": s.observed_j for s in outcome.steps},

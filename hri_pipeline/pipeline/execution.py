@@ -73,6 +73,12 @@ class ChainOutcome:
     def failure(self) -> str:
         return next((s.failure for s in self.steps if not s.success), "")
 
+    @property
+    def first_relaxations(self) -> int:
+        """How often the first decision relaxed the failure checks (the same on every noise
+        stream: it depends only on the start, the mode, the pinned values and the draws)."""
+        return self.steps[0].relaxations if self.steps else 0
+
 
 @dataclass
 class FirstDecision:

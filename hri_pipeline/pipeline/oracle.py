@@ -12,8 +12,10 @@ luckiest noise, not the best parameters.)
 The oracle may pick a point that its mode would never run: one its failure model rates likelier
 to fail than the mode's risk policy allows (it succeeded on the few selection streams). So the
 same grid also gives the oracle *within the policy*: the best of the points the mode's own
-checks and risk bound admit at the first step (``admitted_points``) and of the mode's own
-choice (a coarse grid may admit few points near it), what a mode with perfect duration
+checks and risk bound admit at the first step (``admitted_points``), whose first decision
+relaxed the checks no more often than the mode's own did (``as_unrelaxed_as_own``: where a
+subgoal is asserted, a pinned point's subgoal may pass only relaxed checks), and of the mode's
+own choice (a coarse grid may admit few points near it): what a mode with perfect duration
 knowledge but the same caution could gain.
 """
 
@@ -126,6 +128,17 @@ def admitted_points(task: EpisodeTask, points: Sequence[Mapping[str, float]], mo
         return passed
     limit_s = max(limit_s, float(risk_s[passed].min()))
     return passed & (risk_s <= limit_s + RISK_ROUNDING_S)
+
+
+def as_unrelaxed_as_own(grid: Sequence[EpisodeJob], results: Sequence[tuple[int, str, ChainOutcome]],
+                        table: pd.DataFrame, mode: str) -> list[bool]:
+    """Per ``grid`` job (``results``: one per job, in order), whether its first decision relaxed
+    the failure checks no more often than ``mode``'s own first decision of the episode did (the
+    ``first_relaxations`` of the outcomes ``table``). A point admitted at the first step may still
+    need relaxed checks for the subgoal asserted before it; where the mode found a decision that
+    passes them unrelaxed, its caution would not run that point."""
+    own = table[table["mode"] == mode].set_index("episode")["first_relaxations"]
+    return [outcome.first_relaxations <= own[job.episode] for job, (_, _, outcome) in zip(grid, results, strict=True)]
 
 
 def own_choice_jobs(tasks: Sequence[EpisodeTask], table: pd.DataFrame, mode: str, streams: int) -> list[EpisodeJob]:

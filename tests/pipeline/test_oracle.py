@@ -9,10 +9,12 @@ import pytest
 from hri_pipeline.executors import LocalExecutor
 from hri_pipeline.optimization import GridOptimizer
 from hri_pipeline.pipeline.errors import ConfigError
-from hri_pipeline.pipeline.evaluation import EpisodeJob, run_parallel
+from hri_pipeline.pipeline.evaluation import EpisodeJob, outcomes_table, run_parallel
 from hri_pipeline.pipeline.execution import ChainOutcome, StepRecord
 from hri_pipeline.pipeline.modes import Mode
-from hri_pipeline.pipeline.oracle import ORACLE_MODE, admitted_points, chosen_jobs, grid_jobs, oracle_mode, own_choice_jobs
+from hri_pipeline.pipeline.oracle import (
+    ORACLE_MODE, admitted_points, as_unrelaxed_as_own, chosen_jobs, grid_jobs, oracle_mode, own_choice_jobs,
+)
 from hri_pipeline.pipeline.tasks import EpisodeTask
 
 from .test_evaluation import LETTERS, SETUP
@@ -21,8 +23,8 @@ from .test_modes import RiskGrowsWithHeading, approach_then_dribble
 TASKS = [EpisodeTask(i, plan) for i, plan in enumerate(LETTERS)]
 
 
-def outcome(success: bool, duration_s: float) -> ChainOutcome:
-    step = StepRecord(0, "reach", duration_s, duration_s, success, "" if success else "timeout", 0.0, {})
+def outcome(success: bool, duration_s: float, relaxations: int = 0) -> ChainOutcome:
+    step = StepRecord(0, "reach", duration_s, duration_s, success, "" if success else "timeout", 0.0, {}, relaxations)
     return ChainOutcome(ORACLE_MODE, (step,), {}, (None,))
 
 
@@ -99,3 +101,18 @@ def test_the_modes_own_choice_is_pinned_on_every_selection_stream_unless_it_chos
     jobs = own_choice_jobs(tasks, table, "refined", streams=2)
     assert [(j.episode, j.mode, dict(j.pinned), j.stream) for j in jobs] == [
         (3, ORACLE_MODE, {"b.phi": 0.75}, 1), (3, ORACLE_MODE, {"b.phi": 0.75}, 2)]  # episode 4: no valid choice
+
+
+def test_the_oracle_within_the_policy_drops_points_whose_first_decision_relaxed_more_than_the_modes_own():
+    task = TASKS[0]
+    name = task.plan.free_names[0]
+    grid = [EpisodeJob(e, task.plan, ORACLE_MODE, {name: v}, stream=1) for e in (0, 1) for v in (-1.0, 1.0)]
+    # later decisions relax on their own noise; only the first step's decision counts
+    late = ChainOutcome(ORACLE_MODE, (outcome(True, 1.0).steps[0], replace(outcome(True, 1.0).steps[0], step=1, relaxations=3)),
+                        {}, (None, None))
+    results = [(0, ORACLE_MODE, o) for o in (outcome(True, 1.0, 0), outcome(True, 0.5, 2),   # episode 0
+                                             outcome(True, 1.0, 1), late)]                     # episode 1
+    table = outcomes_table([(0, "refined", outcome(True, 2.0, 0)), (1, "refined", outcome(True, 2.0, 1))])
+    assert table["first_relaxations"].tolist() == [0, 1]
+    # episode 0: the mode passed unrelaxed, so the faster point that needed 2 relaxations is out
+    assert as_unrelaxed_as_own(grid, results, table, "refined") == [True, False, True, True]

@@ -40,7 +40,7 @@ from hri_pipeline.pipeline.failure_models import TrainedClassifier
 from hri_pipeline.pipeline.online import run_online
 from hri_pipeline.pipeline.online_report import report_online
 from hri_pipeline.pipeline.oracle import (
-    ORACLE_MODE, admitted_points, chosen_jobs, grid_jobs, oracle_mode, own_choice_jobs, point_key,
+    ORACLE_MODE, admitted_points, as_unrelaxed_as_own, chosen_jobs, grid_jobs, oracle_mode, own_choice_jobs, point_key,
 )
 from hri_pipeline.pipeline.planning_stage import run_plan_stage
 from hri_pipeline.pipeline.refinement import Predictor
@@ -179,7 +179,8 @@ def _oracle(ctx: RunContext, s: ExecutionScenario, setups: Mapping[int, Executio
             table: pd.DataFrame) -> None:
     """The oracle's time per episode, and the share of its gain that ``oracle.like`` achieves
     (``setups``: each episode's setup, whose models refine the oracle's asserted subgoals);
-    the same for the oracle within ``like``'s risk policy (``oracle.admitted_points``)."""
+    the same for the oracle within ``like``'s risk policy (``oracle.admitted_points`` and
+    ``oracle.as_unrelaxed_as_own``)."""
     points = s.oracle.points_per_parameter
     unknown = sorted(set(points) - set(tasks[0].plan.free_names)) if isinstance(points, Mapping) else []
     if unknown:
@@ -188,7 +189,8 @@ def _oracle(ctx: RunContext, s: ExecutionScenario, setups: Mapping[int, Executio
     grid = grid_jobs(tasks, points, s.oracle.selection_streams)
     own = own_choice_jobs(tasks, table, s.oracle.like, s.oracle.selection_streams)
     searched = run_with_setups(setups, grid + own, ctx.executor, "oracle (grid in simulation)", ctx.show_progress)
-    admitted = _admitted(ctx, setups, tasks, grid) + [True] * len(own)
+    unrelaxed = as_unrelaxed_as_own(grid, searched[: len(grid)], table, s.oracle.like)
+    admitted = [ok and calm for ok, calm in zip(_admitted(ctx, setups, tasks, grid), unrelaxed)] + [True] * len(own)
     kept = [(job, result) for job, result, ok in zip(grid + own, searched, admitted) if ok]
     choices = {"": chosen_jobs(tasks, grid, searched[: len(grid)]),
                "policy_": chosen_jobs(tasks, [job for job, _ in kept], [result for _, result in kept])}
@@ -211,7 +213,8 @@ def _oracle(ctx: RunContext, s: ExecutionScenario, setups: Mapping[int, Executio
     ctx.tracker.log_table(oracle, "tables/oracle.csv")
     print(f"oracle ({points} points per free parameter, chosen on {s.oracle.selection_streams} independent noise "
           f"streams, {s.oracle.like}'s assertion and checks; within its risk policy: {sum(admitted[: len(grid)])} of {len(grid)} "
-          f"grid executions admitted at the first step, and {s.oracle.like}'s own choice):")
+          f"grid executions admitted at the first step and relaxing its checks no more often than {s.oracle.like}'s own "
+          f"first decision ({len(grid) - sum(unrelaxed)} relaxed more), and {s.oracle.like}'s own choice):")
     for prefix, label in (("", "oracle"), ("policy_", "oracle within the policy")):
         used = oracle[oracle["both_succeeded"] & oracle[f"{prefix}oracle_succeeded"]]
         share = oracle_share(used["t_b_s"], used["t_m_s"], used[f"t_{prefix}oracle_s"],
@@ -224,7 +227,7 @@ def _oracle(ctx: RunContext, s: ExecutionScenario, setups: Mapping[int, Executio
               f"the {share.n} where {s.baseline}, {s.oracle.like} and it succeeded: t_b {share.t_baseline_s:.2f} s, "
               f"t_m {share.t_mode_s:.2f} s, {label} {share.t_oracle_s:.2f} s; {s.oracle.like} achieves "
               f"{100 * share.share:.0f} % of its gain (95 % bootstrap interval {100 * share.low:.0f}-{100 * share.high:.0f} %)")
-    ctx.tracker.log_metrics({"oracle/n_episodes": len(oracle)})
+    ctx.tracker.log_metrics({"oracle/n_episodes": len(oracle), "oracle/policy_admitted_executions": sum(admitted[: len(grid)])})
 
 
 def _admitted(ctx: RunContext, setups: Mapping[int, ExecutionSetup], tasks: Sequence[EpisodeTask],
