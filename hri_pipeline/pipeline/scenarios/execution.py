@@ -191,6 +191,7 @@ def _oracle(ctx: RunContext, s: ExecutionScenario, setups: Mapping[int, Executio
     searched = run_with_setups(setups, grid + own, ctx.executor, "oracle (grid in simulation)", ctx.show_progress)
     unrelaxed = as_unrelaxed_as_own(grid, searched[: len(grid)], table, s.oracle.like)
     admitted = [ok and calm for ok, calm in zip(_admitted(ctx, setups, tasks, grid), unrelaxed)] + [True] * len(own)
+    n_admitted = sum(admitted[: len(grid)])
     kept = [(job, result) for job, result, ok in zip(grid + own, searched, admitted) if ok]
     choices = {"": chosen_jobs(tasks, grid, searched[: len(grid)]),
                "policy_": chosen_jobs(tasks, [job for job, _ in kept], [result for _, result in kept])}
@@ -212,7 +213,7 @@ def _oracle(ctx: RunContext, s: ExecutionScenario, setups: Mapping[int, Executio
     oracle = pd.DataFrame(rows)
     ctx.tracker.log_table(oracle, "tables/oracle.csv")
     print(f"oracle ({points} points per free parameter, chosen on {s.oracle.selection_streams} independent noise "
-          f"streams, {s.oracle.like}'s assertion and checks; within its risk policy: {sum(admitted[: len(grid)])} of {len(grid)} "
+          f"streams, {s.oracle.like}'s assertion and checks; within its risk policy: {n_admitted} of {len(grid)} "
           f"grid executions admitted at the first step and relaxing its checks no more often than {s.oracle.like}'s own "
           f"first decision ({len(grid) - sum(unrelaxed)} relaxed more), and {s.oracle.like}'s own choice):")
     for prefix, label in (("", "oracle"), ("policy_", "oracle within the policy")):
@@ -227,7 +228,7 @@ def _oracle(ctx: RunContext, s: ExecutionScenario, setups: Mapping[int, Executio
               f"the {share.n} where {s.baseline}, {s.oracle.like} and it succeeded: t_b {share.t_baseline_s:.2f} s, "
               f"t_m {share.t_mode_s:.2f} s, {label} {share.t_oracle_s:.2f} s; {s.oracle.like} achieves "
               f"{100 * share.share:.0f} % of its gain (95 % bootstrap interval {100 * share.low:.0f}-{100 * share.high:.0f} %)")
-    ctx.tracker.log_metrics({"oracle/n_episodes": len(oracle), "oracle/policy_admitted_executions": sum(admitted[: len(grid)])})
+    ctx.tracker.log_metrics({"oracle/n_episodes": len(oracle), "oracle/policy_admitted_executions": n_admitted})
 
 
 def _admitted(ctx: RunContext, setups: Mapping[int, ExecutionSetup], tasks: Sequence[EpisodeTask],
