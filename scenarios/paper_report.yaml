@@ -44,6 +44,7 @@ rows:
   - {table: III, label: "Soccer (simulated), success greedy", evaluation: soccer, metric: eval/greedy.success_rate, scale: 100, unit: " %", n: compare/refined.n}
   - {table: III, label: "Soccer (simulated), success refined (p: McNemar)", evaluation: soccer, metric: eval/refined.success_rate, scale: 100, unit: " %", n: compare/refined.n, p: compare/refined.mcnemar_p}
   - {table: III, label: "Soccer (simulated), oracle's gain reached", evaluation: soccer, metric: oracle/share_of_gain, scale: 100, unit: " %", n: oracle/n_used}
+  - {table: III, label: "Soccer (simulated), oracle's gain reached within refined's risk policy", evaluation: soccer, metric: oracle/policy_share_of_gain, scale: 100, unit: " %", n: oracle/policy_n_used}
   - {table: III, label: "Kitchen (Sc. 1), paired", evaluation: kitchen_1, metric: compare/refined.improvement, scale: 100, unit: " %", paper: scenario.paper.improvement_pct, n: compare/refined.n_paired, p: compare/refined.p_value}
   - {table: III, label: "Kitchen (Sc. 1), all episodes", evaluation: kitchen_1, metric: compare/refined.all_improvement, scale: 100, unit: " %", n: compare/refined.n, p: compare/refined.all_p_value}
   - {table: III, label: "Kitchen (Sc. 1), delivered greedy", evaluation: kitchen_1, metric: eval/greedy.success_rate, scale: 100, unit: " %", n: compare/refined.n}
