@@ -14,8 +14,10 @@ control tick; an arm gets its joint torques set at every substep. It steps the s
 scene (``OWN_SCENE``): dribble_ball's with the ball held at the bar, reach's with the arm
 inside its range; the earlier baseline (ball parked away, arm pushed into its end stops) is
 printed after the table.
-The raw baseline makes its calls as the worlds make theirs (``SimWorld.step_physics``,
-``set_base_velocity``, ``in_contact``: the client id passed positionally).
+The raw baseline makes its calls as the worlds make theirs: a base through
+``SimWorld.step_physics``, ``set_base_velocity`` and ``in_contact`` (the client id passed
+positionally), an arm through the pybullet functions its torque ticker binds
+(``PowerCubeArmWorld.torque_ticker``).
 ``skill/raw`` is the skill's rate on one core over the raw rate, both measured in alternating
 rounds (``--rounds``; each raw round steps as many simulated seconds as the skill's round
 before it ran, in fresh scenes of ``RAW_SCENE_S``), so that a change in the machine's load
@@ -35,6 +37,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
+import pybullet as p
 from hydra import compose, initialize_config_dir
 from hydra.utils import instantiate
 
@@ -138,13 +141,15 @@ def raw_physics(skill: str, sim_seconds: float = 60.0, own_scene: bool = True) -
                     world.step_physics()
                 if ball is not None:
                     world.in_contact(world.robot_id, ball)
-        else:  # an arm
+        else:  # an arm: the pybullet calls its torque ticker makes, bound as it binds them
             torque_nm = [0.0, 0.0] if own_scene else [0.1, 0.1]
+            arm, joints, client, mode = world.arm, world.joint_indices, world.client_id, p.TORQUE_CONTROL
+            set_torques, step_physics, states = p.setJointMotorControlArray, p.stepSimulation, p.getJointStates
             for _ in range(ticks):
-                world.joint_states()
+                states(arm, joints, client)
                 for _ in range(n_sub):
-                    world.set_joint_torques(torque_nm)
-                    world.step_physics()
+                    set_torques(arm, joints, mode, forces=torque_nm, physicsClientId=client)
+                    step_physics(client)
         return ticks / world.control_hz
 
     try:

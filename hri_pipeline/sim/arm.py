@@ -17,8 +17,9 @@ model. Noise (on by default, every draw from the ``rng`` the caller passes):
 from __future__ import annotations
 
 import functools
+import math
 from importlib import resources
-from typing import Mapping, Sequence
+from typing import Callable, Mapping, Sequence
 
 import numpy as np
 import pybullet as p
@@ -124,15 +125,15 @@ class PowerCubeArmWorld(SimWorld):
         self.client.setJointMotorControlArray(
             self.arm, self.joint_indices, self.client.VELOCITY_CONTROL, forces=[0.0, 0.0]
         )
-        # bound pybullet calls (the client id positional where pybullet takes it so) and
-        # plain-float copies for the per-tick hot path
+        # a bound pybullet call (the client id positional where pybullet takes it so)
         self.joint_states = functools.partial(p.getJointStates, self.arm, self.joint_indices, self.client_id)
         """The two joints' pybullet states (position, velocity, reaction forces, applied torque)."""
-        self._tau_max = self.torque_max_nm.tolist()
-        self._damping = self.joint_damping_nms.tolist()
-        self._tau_noise = self.torque_noise_nm.tolist()
         self._bias_nm = [0.0, 0.0]
-        self._read_at: tuple[int, float, float] | None = None  # (physics step, qd1, qd2) last measured
+        self.inverse_dynamics: Callable[[Sequence[float], Sequence[float], Sequence[float]], tuple[float, float]] = (
+            PlanarDynamics.identified(self).torques)
+        """``inverse_dynamics(q, qd, qdd)``: joint torques (Nm) producing the accelerations ``qdd``
+        at (q, qd), the rigid-body model only (no friction, no disturbance): pybullet's own
+        model, in closed form (``PlanarDynamics``)."""
         self.mark_baseline()
 
     def _joint_index(self, name: str) -> int:
@@ -145,7 +146,6 @@ class PowerCubeArmWorld(SimWorld):
     def set_joint_state(self, q_rad: Sequence[float], qd_radps: Sequence[float]) -> None:
         """Reset the world to its baseline, then put the joints at ``q_rad`` moving at ``qd_radps``."""
         self.restore_baseline()
-        self._read_at = None
         self._bias_nm = [0.0, 0.0]
         for j, q, qd in zip(self.joint_indices, q_rad, qd_radps):
             self.client.resetJointState(self.arm, j, float(q), float(qd))
@@ -155,28 +155,16 @@ class PowerCubeArmWorld(SimWorld):
         states = self.joint_states()
         return np.array([s[0] for s in states]), np.array([s[1] for s in states])
 
-    def set_joint_torques(self, torques_nm: Sequence[float]) -> None:
-        """Command the two joints' motor torques for the next physics step."""
-        p.setJointMotorControlArray(self.arm, self.joint_indices, p.TORQUE_CONTROL, forces=torques_nm,
-                                    physicsClientId=self.client_id)
-
     def measure_joints(self, rng: np.random.Generator) -> tuple[list[float], list[float]]:
-        """Encoder reading: positions (rad) and velocity estimates (rad/s) with sensor noise.
-
-        Plain float lists: this runs on every control tick.
-        """
-        return self._read_joints(rng.standard_normal(4).tolist() if self.noise else None)
-
-    def _read_joints(self, noise: Sequence[float] | None) -> tuple[list[float], list[float]]:
-        """The joint reading plus ``noise`` (four standard normals: q1, q2, qd1, qd2; None: ideal)."""
+        """Encoder reading: positions (rad) and velocity estimates (rad/s) with sensor noise (four
+        standard normals: q1, q2, qd1, qd2; none drawn by the ideal arm)."""
         s1, s2 = self.joint_states()
-        q1, qd1, q2, qd2 = s1[0], s1[1], s2[0], s2[1]
-        self._read_at = (self._physics_steps, qd1, qd2)  # _apply_torque's damping needs these too
-        if noise is None:
-            return [q1, q2], [qd1, qd2]
-        n1, n2, m1, m2 = noise
+        q, qd = [s1[0], s2[0]], [s1[1], s2[1]]
+        if not self.noise:
+            return q, qd
+        n1, n2, m1, m2 = rng.standard_normal(4).tolist()
         eq, ev = self.encoder_noise_rad, self.velocity_noise_radps
-        return [q1 + eq * n1, q2 + eq * n2], [qd1 + ev * m1, qd2 + ev * m2]
+        return [q[0] + eq * n1, q[1] + eq * n2], [qd[0] + ev * m1, qd[1] + ev * m2]
 
     def pen_xy_m(self) -> np.ndarray:
         """Position of the pen tip in the horizontal plane (m)."""
@@ -189,47 +177,100 @@ class PowerCubeArmWorld(SimWorld):
             (self.torque_bias_nm * rng.standard_normal(2)).tolist() if self.noise else [0.0, 0.0]
         )
 
-    def inverse_dynamics(
-        self, q_rad: Sequence[float], qd_radps: Sequence[float], qdd_radps2: Sequence[float]
-    ) -> list[float]:
-        """Joint torques (Nm) producing ``qdd_radps2`` at (q, qd): the rigid-body model only
-        (no friction, no disturbance)."""
-        return list(p.calculateInverseDynamics(self.arm, q_rad, qd_radps, qdd_radps2, 0, self.client_id))  # flags 0: the default
+    def torque_ticker(self, normals: NormalStream | None) -> Callable[[float, float], tuple[float, float, float, float]]:
+        """The control ticks of a torque loop: ``tick(tau1, tau2)`` applies the joint torques (Nm)
+        for one control period (zero-order hold over the physics substeps), saturated at
+        ``torque_max_nm``, plus the episode's bias and white noise, minus viscous friction, then
+        returns the encoder reading ``(q1, q2, qd1, qd2)`` as ``measure_joints`` reads it. The
+        tick's six noise draws come from ``normals``, a stream of the episode's generator
+        (torque noise, then position and velocity noise; ``None`` for the ideal arm, which draws
+        nothing).
 
-    def step_torque(self, torque_nm: Sequence[float], rng: np.random.Generator) -> None:
-        """Apply ``torque_nm`` for one control period (zero-order hold over the physics substeps):
-        saturated at ``torque_max_nm``, plus bias and white noise, minus viscous friction."""
-        self._apply_torque(torque_nm, rng.standard_normal(2).tolist() if self.noise else None)
+        Made once per loop, after ``begin_episode``, with everything a tick needs bound in the
+        closure: this runs at the physics rate. Only the ticker may step the world while it is
+        used (it carries the joint velocities that friction acts on from tick to tick)."""
+        if self.noise and normals is None:
+            raise ValueError("a noisy arm's ticks draw their noise from a NormalStream")
+        take = normals.take if self.noise and normals is not None else None
+        arm, joints, client, torque_mode = self.arm, self.joint_indices, self.client_id, p.TORQUE_CONTROL
+        set_torques, step, states = p.setJointMotorControlArray, p.stepSimulation, p.getJointStates
+        (max1, max2), (damping1, damping2) = self.torque_max_nm.tolist(), self.joint_damping_nms.tolist()
+        sd1, sd2 = self.torque_noise_nm.tolist()
+        bias1, bias2 = self._bias_nm
+        encoder, velocity = self.encoder_noise_rad, self.velocity_noise_radps
+        dt, substeps = self.dt_control_s, self.substeps_per_control
+        substep_range = range(substeps)
+        s1, s2 = states(arm, joints, client)
+        qd1, qd2 = s1[1], s2[1]  # true velocities, for the friction of the next tick
+        at = self._physics_steps
 
-    def step_and_measure(
-        self, torque_nm: Sequence[float], normals: NormalStream
-    ) -> tuple[list[float], list[float]]:
-        """``step_torque`` then ``measure_joints`` (one control tick of a torque loop), the
-        tick's six noise draws taken from ``normals`` (a stream of the episode's generator):
-        the same numbers, in the same order."""
-        if not self.noise:
-            self._apply_torque(torque_nm, None)
-            return self._read_joints(None)
-        noise = normals.take(6)
-        self._apply_torque(torque_nm, noise[:2])
-        return self._read_joints(noise[2:])
+        def tick(tau1: float, tau2: float) -> tuple[float, float, float, float]:
+            nonlocal qd1, qd2, at
+            if self._physics_steps != at:
+                raise RuntimeError("the arm was stepped outside its torque ticker")
+            t1 = max1 if tau1 > max1 else -max1 if tau1 < -max1 else tau1  # saturated
+            t2 = max2 if tau2 > max2 else -max2 if tau2 < -max2 else tau2
+            if take is not None:
+                w1, w2, n1, n2, m1, m2 = take(6)
+                t1 += bias1 + sd1 * w1
+                t2 += bias2 + sd2 * w2
+            forces = [t1 - damping1 * qd1, t2 - damping2 * qd2]
+            self._energy_j += (abs(t1 * qd1) + abs(t2 * qd2)) * dt  # the motors' work (sim.energy), held over the period
+            for _ in substep_range:
+                set_torques(arm, joints, torque_mode, forces=forces, physicsClientId=client)
+                step(client)
+            at = self._physics_steps = at + substeps
+            s1, s2 = states(arm, joints, client)
+            q1, q2, qd1, qd2 = s1[0], s2[0], s1[1], s2[1]
+            if take is None:
+                return q1, q2, qd1, qd2
+            return q1 + encoder * n1, q2 + encoder * n2, qd1 + velocity * m1, qd2 + velocity * m2
 
-    def _apply_torque(self, torque_nm: Sequence[float], noise: Sequence[float] | None) -> None:
-        """``step_torque`` with its white torque noise given (two standard normals; None: ideal)."""
-        t1 = min(max(float(torque_nm[0]), -self._tau_max[0]), self._tau_max[0])
-        t2 = min(max(float(torque_nm[1]), -self._tau_max[1]), self._tau_max[1])
-        if noise is not None:
-            w1, w2 = noise
-            t1 += self._bias_nm[0] + self._tau_noise[0] * w1
-            t2 += self._bias_nm[1] + self._tau_noise[1] * w2
-        read = self._read_at
-        if read is not None and read[0] == self._physics_steps:  # measured since the last step
-            qd1, qd2 = read[1], read[2]
-        else:
-            s1, s2 = self.joint_states()
-            qd1, qd2 = s1[1], s2[1]
-        forces = [t1 - self._damping[0] * qd1, t2 - self._damping[1] * qd2]
-        self.add_energy((abs(t1 * qd1) + abs(t2 * qd2)) * self.dt_control_s)  # the motors' work (sim.energy), held over the period
-        for _ in range(self.substeps_per_control):
-            self.set_joint_torques(forces)
-            self.step_physics()
+        return tick
+
+
+class PlanarDynamics:
+    """The rigid-body dynamics of a planar two-revolute arm in closed form:
+    ``M(q2) qdd + h(q2) [-(2 qd1 qd2 + qd2^2), qd1^2]``, with ``M11 = a + 2 (b cos q2 - e sin q2)``,
+    ``M12 = d + b cos q2 - e sin q2``, ``M22 = d`` and ``h = b sin q2 + e cos q2`` (``-dM11/dq2 / 2``).
+
+    ``identified`` reads ``a, b, d, e`` off pybullet's mass matrix of the loaded arm and checks
+    the closed form against pybullet's inverse dynamics: the same torques to rounding, at about
+    a third of the cost of a ``calculateInverseDynamics`` call (this runs every control tick)."""
+
+    CHECK_STATES = 20
+    CHECK_RTOL = 1e-9
+
+    def __init__(self, a: float, b: float, d: float, e: float) -> None:
+        self.a, self.b, self.d, self.e = a, b, d, e
+
+    @classmethod
+    def identified(cls, world: "PowerCubeArmWorld") -> "PlanarDynamics":
+        """From ``world``'s mass matrix at q2 = 0 and pi/2; ValueError if pybullet's inverse
+        dynamics of the arm is not this closed form (e.g. joint axes that are not parallel)."""
+        def mass_matrix(q2: float) -> np.ndarray:
+            return np.array(p.calculateMassMatrix(world.arm, [0.0, q2], physicsClientId=world.client_id))
+
+        m0, m90 = mass_matrix(0.0), mass_matrix(np.pi / 2.0)
+        d = float(m0[1, 1])
+        b = float(m0[0, 1]) - d
+        e = d - float(m90[0, 1])
+        model = cls(float(m0[0, 0]) - 2.0 * b, b, d, e)
+        rng = np.random.default_rng(0)
+        for _ in range(cls.CHECK_STATES):
+            q, qd, qdd = rng.uniform(-2.5, 2.5, 2).tolist(), rng.uniform(-1.5, 1.5, 2).tolist(), rng.uniform(-50, 50, 2).tolist()
+            expected = np.array(p.calculateInverseDynamics(world.arm, q, qd, qdd, 0, world.client_id))
+            got = np.array(model.torques(q, qd, qdd))
+            if not np.allclose(got, expected, rtol=cls.CHECK_RTOL, atol=cls.CHECK_RTOL * np.abs(expected).max()):
+                raise ValueError(f"the arm's inverse dynamics is not that of a planar two-revolute arm: {got} vs pybullet's {expected}")
+        return model
+
+    def torques(self, q: Sequence[float], qd: Sequence[float], qdd: Sequence[float]) -> tuple[float, float]:
+        """Joint torques (Nm) for accelerations ``qdd`` at (q, qd); plain floats, as it runs every tick."""
+        c, s = math.cos(q[1]), math.sin(q[1])
+        coupling = self.b * c - self.e * s
+        m11, m12, m22 = self.a + 2.0 * coupling, self.d + coupling, self.d
+        h = self.b * s + self.e * c
+        qd1, qd2 = qd[0], qd[1]
+        return (m11 * qdd[0] + m12 * qdd[1] - h * (2.0 * qd1 * qd2 + qd2 * qd2),
+                m12 * qdd[0] + m22 * qdd[1] + h * qd1 * qd1)

@@ -31,33 +31,42 @@ class NormalStream:
         self._after = self._state  # the generator's state after the last block drawn
         self._buffer: list[float] = []
         self._at = 0
-        self._handed = 0
-        self._closed = False
+        self._end = 0  # len(self._buffer); -1 once closed, so that every take refills, and raises
+        self._drawn = 0  # normals drawn from the generator so far
 
     def take(self, k: int) -> list[float]:
-        if self._closed:
+        at = self._at  # the common case in few steps: this runs on every control tick
+        end = at + k
+        if end > self._end:
+            self._refill(k)
+            at, end = 0, k
+        self._at = end
+        return self._buffer[at:end]
+
+    def _refill(self, k: int) -> None:
+        """Keep the unused normals and draw the next block (at least ``k``)."""
+        if self._end < 0:
             raise RuntimeError("NormalStream.take after close")
-        if self._at + k > len(self._buffer):
-            self._buffer = self._buffer[self._at :] + self._rng.standard_normal(max(self._block, k)).tolist()
-            self._after = self._rng.bit_generator.state
-            self._at = 0
-        out = self._buffer[self._at : self._at + k]
-        self._at += k
-        self._handed += k
-        return out
+        block = max(self._block, k)
+        self._buffer = self._buffer[self._at :] + self._rng.standard_normal(block).tolist()
+        self._drawn += block
+        self._after = self._rng.bit_generator.state
+        self._at = 0
+        self._end = len(self._buffer)
 
     def close(self) -> None:
         """Rewind ``rng`` to where drawing only the handed-out normals leaves it. Nothing else
         may draw from ``rng`` while the stream is open (its draws would be undone): that is an
         error."""
-        if self._closed:
+        if self._end < 0:
             return
-        self._closed = True
+        handed = self._drawn - (self._end - self._at)
+        self._end = -1
         if self._rng.bit_generator.state != self._after:
             raise RuntimeError("the generator was drawn from outside its NormalStream while the stream was open")
         self._rng.bit_generator.state = self._state
-        if self._handed:
-            self._rng.standard_normal(self._handed)
+        if handed:
+            self._rng.standard_normal(handed)
 
     def __enter__(self) -> "NormalStream":
         return self

@@ -14,6 +14,7 @@ Pure numpy; no simulator here.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -53,12 +54,12 @@ def _boundary_times(d: float, v0: float, vg: float, a: float, v_max: float) -> l
         # peak unclipped: 2 vc^2 = 2 a ds + s0^2 + sg^2, vc >= max(s0, sg), T = (2 vc - s0 - sg) / a
         rad = (2.0 * a * ds + s0 * s0 + sg * sg) / 2.0
         if rad >= 0.0:
-            for vc in (np.sqrt(rad), -np.sqrt(rad)):
+            for vc in (math.sqrt(rad), -math.sqrt(rad)):
                 if vc >= max(s0, sg) - _EPS and vc <= v_max + _EPS:
                     times.append((2.0 * vc - s0 - sg) / a)
         # peak clipped at v_max: ds = v_max T - ((v_max - s0)^2 + (v_max - sg)^2) / (2 a)
         times.append((ds + ((v_max - s0) ** 2 + (v_max - sg) ** 2) / (2.0 * a)) / v_max)
-    return [t for t in times if t >= 0.0 and np.isfinite(t)]
+    return [t for t in times if t >= 0.0 and math.isfinite(t)]
 
 
 def _cruise_velocity(d: float, v0: float, vg: float, a: float, v_max: float, duration_s: float) -> float:
@@ -163,7 +164,7 @@ def min_sync_time_s(
     vm, am = _as_joint_array(v_max, n), _as_joint_array(a_max, n)
     v0c, vgc = np.clip(v0, -vm, vm), np.clip(vg, -vm, vm)
     d = np.asarray(qg, dtype=float) - np.asarray(q0, dtype=float)
-    joints = [(d[i], v0c[i], vgc[i], am[i], vm[i]) for i in range(n)]
+    joints = list(zip(d.tolist(), v0c.tolist(), vgc.tolist(), am.tolist(), vm.tolist()))  # plain floats: scalar math
     candidates = sorted({t for j in joints for t in _boundary_times(*j)})
     for t in candidates:
         if all(_is_feasible(*j, t) for j in joints):
@@ -181,15 +182,15 @@ def plan_synchronised(
     v0c, vgc = np.clip(v0, -vm, vm), np.clip(vg, -vm, vm)
     duration = min_sync_time_s(q0, v0c, qg, vgc, vm, am)
     profiles = []
-    for i in range(n):
-        d = float(qg[i] - q0[i])
-        vc = _cruise_velocity(d, v0c[i], vgc[i], am[i], vm[i], duration)
-        t1 = abs(vc - v0c[i]) / am[i]
-        t2 = abs(vgc[i] - vc) / am[i]
+    d = (np.asarray(qg, dtype=float) - np.asarray(q0, dtype=float)).tolist()
+    for q0_i, d_i, v0_i, vg_i, a_i, vm_i in zip(np.asarray(q0, dtype=float).tolist(), d, v0c.tolist(), vgc.tolist(),
+                                                 am.tolist(), vm.tolist()):  # plain floats: scalar math
+        vc = _cruise_velocity(d_i, v0_i, vg_i, a_i, vm_i, duration)
+        t1 = abs(vc - v0_i) / a_i
+        t2 = abs(vg_i - vc) / a_i
         profiles.append(
             JointProfile(
-                q0_rad=float(q0[i]), v0_radps=float(v0c[i]), vc_radps=float(vc),
-                vg_radps=float(vgc[i]), a_radps2=float(am[i]),
+                q0_rad=q0_i, v0_radps=v0_i, vc_radps=vc, vg_radps=vg_i, a_radps2=a_i,
                 t_ramp1_s=t1, t_cruise_s=max(duration - t1 - t2, 0.0), t_ramp2_s=t2,
             )
         )

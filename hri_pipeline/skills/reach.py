@@ -98,34 +98,43 @@ class Reach:
         w = self.bandwidth_radps  # triple closed-loop pole at -w
         kp, kd, ki = 3.0 * w * w, 3.0 * w, w**3
         dt = world.dt_control_s
+        tol_q, tol_qd = self.position_tolerance_rad, self.velocity_tolerance_radps
         n_ticks = int(np.ceil(self.timeout_s / dt - 1e-9))
         ticks_s = np.arange(n_ticks) * dt
         # the reference is sampled as far as the plan goes and then a block at a time (most
         # episodes end near the plan's end, long before the timeout)
         reference = self._reference(world, plan, ticks_s[: int(plan.duration_s / dt) + _REFERENCE_BLOCK_TICKS])
+        sampled = len(reference)
         integral1 = integral2 = 0.0
         world.reset_energy()
+        inverse_dynamics = world.inverse_dynamics
+        (q1, q2), (qd1, qd2), (g1, g2), (gd1, gd2) = q, qd, q_goal, qd_goal
         rows: list[list[float]] | None = [] if record_trajectory else None
+        # the two joints spelt out and the tick bound once: this loop runs at the physics rate
         with NormalStream(rng) as normals:  # the ticks' noise, as if drawn tick by tick
+            tick = world.torque_ticker(normals)
             for k in range(n_ticks + 1):
                 if rows is not None:
-                    rows.append([k * dt, *q, *qd])
-                if self._arrived(q, qd, q_goal, qd_goal):
-                    return self._outcome(k * dt, None, q, qd, rows, world.energy_j)
+                    rows.append([k * dt, q1, q2, qd1, qd2])
+                if (abs(q1 - g1) <= tol_q and abs(qd1 - gd1) <= tol_qd
+                        and abs(q2 - g2) <= tol_q and abs(qd2 - gd2) <= tol_qd):  # arrived
+                    return self._outcome(k * dt, None, [q1, q2], [qd1, qd2], rows, world.energy_j)
                 if k == n_ticks:
                     break
-                if k == len(reference):
+                if k == sampled:
                     reference += self._reference(world, plan, ticks_s[k : k + _REFERENCE_BLOCK_TICKS])
+                    sampled = len(reference)
                 q1_ref, q2_ref, qd1_ref, qd2_ref, qdd1_ref, qdd2_ref = reference[k]
-                e1, e2 = q1_ref - q[0], q2_ref - q[1]  # the two joints spelt out: this runs every tick
+                e1, e2 = q1_ref - q1, q2_ref - q2
                 integral1 += e1 * dt
                 integral2 += e2 * dt
-                qdd_cmd = [
-                    qdd1_ref + kp * e1 + kd * (qd1_ref - qd[0]) + ki * integral1,
-                    qdd2_ref + kp * e2 + kd * (qd2_ref - qd[1]) + ki * integral2,
-                ]
-                q, qd = world.step_and_measure(world.inverse_dynamics(q, qd, qdd_cmd), normals)
-        return self._outcome(n_ticks * dt, FAILURE_TIMEOUT, q, qd, rows, world.energy_j)
+                tau1, tau2 = inverse_dynamics(
+                    (q1, q2), (qd1, qd2),
+                    (qdd1_ref + kp * e1 + kd * (qd1_ref - qd1) + ki * integral1,
+                     qdd2_ref + kp * e2 + kd * (qd2_ref - qd2) + ki * integral2),
+                )
+                q1, q2, qd1, qd2 = tick(tau1, tau2)
+        return self._outcome(n_ticks * dt, FAILURE_TIMEOUT, [q1, q2], [qd1, qd2], rows, world.energy_j)
 
     # -- helpers ---------------------------------------------------------------------------
     @staticmethod
@@ -146,15 +155,6 @@ class Reach:
             qd_ref.append((qd * inside).tolist())
             qdd_ref.append((qdd * inside).tolist())
         return list(zip(*q_ref, *qd_ref, *qdd_ref))
-
-    def _arrived(
-        self, q: list[float], qd: list[float], q_goal: list[float], qd_goal: list[float]
-    ) -> bool:
-        tol_q, tol_qd = self.position_tolerance_rad, self.velocity_tolerance_radps
-        return (  # the two joints spelt out: this runs on every control tick
-            abs(q[0] - q_goal[0]) <= tol_q and abs(qd[0] - qd_goal[0]) <= tol_qd
-            and abs(q[1] - q_goal[1]) <= tol_q and abs(qd[1] - qd_goal[1]) <= tol_qd
-        )
 
     @staticmethod
     def _goal_is_valid(world: PowerCubeArmWorld, q_goal: np.ndarray, qd_goal: np.ndarray) -> bool:

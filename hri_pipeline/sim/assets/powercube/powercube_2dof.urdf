@@ -1,7 +1,9 @@
 <?xml version="1.0"?>
 <!-- Two joints of an Amtec PowerCube arm as a planar (horizontal, SCARA-like) arm.
      Link 1: PR110-class module + 0.35 m aluminium tube, 2.0 kg; link 2: PR070-class module +
-     0.30 m tube + pen, 1.2 kg. Inertias are slender rods about the centre of mass.
+     0.30 m tube + pen, 1.2 kg. Inertias are slender rods about the centre of mass; pybullet
+     ignores them (loaded without URDF_USE_INERTIA_FROM_FILE and with no collision shapes, the
+     links are simulated as point masses at their centres of mass; see the README, issue 15).
      Hard limits are wider than the commanded joint range (see PowerCubeArmWorld).
      Joint velocity motors are switched off by the world; it drives the joints by torque. -->
 <robot name="powercube_2dof">
