@@ -3,8 +3,10 @@
 A dataset or a model is only as current as the code that made it. ``fingerprints(modules)``
 maps each named module, and every module of the same top-level package it imports (found in
 its source, also imports inside functions, followed transitively), to a hash of its source
-file's bytes. A module of another package (a library such as scikit-learn) is recorded by the
-library's version instead, and ``hri_pipeline``'s own version is always recorded.
+file's bytes. A data file that a module names by a string constant, as a path relative to the
+module's package directory (``assets/powercube/powercube_2dof.urdf`` in ``hri_pipeline.sim.arm``),
+counts as its code too: entry ``<package>/<path>``, the file's hash. A module of another package (a library such as scikit-learn) is
+recorded by the library's version instead, and ``hri_pipeline``'s own version is always recorded.
 
 The hashes depend on file contents only (line endings folded), never on paths or times, so
 the same code gives the same fingerprint in every process and on every machine. Results are
@@ -33,8 +35,12 @@ VERSION_ENTRY = "hri_pipeline.__version__"
 @functools.lru_cache(maxsize=None)
 def source_hash(module: str) -> str:
     """A short sha256 of ``module``'s source file (CRLF read as LF)."""
-    data = _source_path(module).read_bytes().replace(b"\r\n", b"\n")
-    return hashlib.sha256(data).hexdigest()[:16]
+    return _file_hash(_source_path(module))
+
+
+def _file_hash(path: Path) -> str:
+    """A short sha256 of a file's bytes, CRLF read as LF."""
+    return hashlib.sha256(path.read_bytes().replace(b"\r\n", b"\n")).hexdigest()[:16]
 
 
 def fingerprints(modules: Iterable[str], package: str = "hri_pipeline") -> dict[str, str]:
@@ -50,20 +56,39 @@ def fingerprints(modules: Iterable[str], package: str = "hri_pipeline") -> dict[
         elif module not in out:
             out[module] = source_hash(module)
             todo.extend(m for m in imported_modules(module) if m not in out)
+            out.update(data_files(module))
     return dict(sorted(out.items()))
 
 
+@functools.lru_cache(maxsize=None)
+def data_files(module: str) -> dict[str, str]:
+    """``<package>/<path>`` -> content hash of each file that ``module``'s source names by a
+    string constant, as a path relative to its package's directory (e.g. a robot description
+    it loads)."""
+    root = _source_path(module).parent
+    found = {}
+    for node in ast.walk(_syntax_tree(module)):
+        if isinstance(node, ast.Constant) and isinstance(node.value, str) and "/" in node.value and "\n" not in node.value:
+            candidate = root / node.value
+            if candidate.is_file() and candidate.suffix != ".py":
+                found[f"{_package_of(module)}/{node.value}"] = _file_hash(candidate)
+    return found
+
+
 PACKAGE_FILES = ("*.py", "*.yaml", "*.pddl")
-"""What ``package_hash`` covers: the sources, the configs and the planning domains."""
+"""What ``package_hash`` covers by default: the sources, the configs and the planning domains."""
+CONFIG_FILES = ("*.yaml", "*.pddl")
+"""The files a run may read by path besides its composed configuration: scenario and robot
+configs, PDDL domains and problems, their bindings."""
 
 
 @functools.lru_cache(maxsize=None)
-def package_hash(package: str = "hri_pipeline") -> str:
-    """A short sha256 over every source, config and PDDL file of ``package`` (relative paths
-    and contents, CRLF read as LF; the package's linked ``conf`` and ``pddl`` included): a
-    whole evaluation is only as current as all the code behind it."""
+def package_hash(package: str = "hri_pipeline", patterns: tuple[str, ...] = PACKAGE_FILES) -> str:
+    """A short sha256 over every file of ``package`` matching ``patterns`` (relative paths and
+    contents, CRLF read as LF; the package's linked ``conf`` and ``pddl`` included): by default
+    every source, config and PDDL file, the version of the package as a whole."""
     root = _source_path(package).parent
-    files = sorted({f for pattern in PACKAGE_FILES for f in _walk(root, pattern)})
+    files = sorted({f for pattern in patterns for f in _walk(root, pattern)})
     digest = hashlib.sha256()
     for relative in files:
         digest.update(relative.encode() + b"\0" + (root / relative).read_bytes().replace(b"\r\n", b"\n") + b"\0")
@@ -105,11 +130,9 @@ def changed_entries(old: Mapping[str, str], new: Mapping[str, str]) -> list[str]
 @functools.lru_cache(maxsize=None)
 def imported_modules(module: str) -> tuple[str, ...]:
     """The modules of ``module``'s own top-level package that its source imports."""
-    top = module.partition(".")[0]
-    path = _source_path(module)
-    package = module if path.name == "__init__.py" else module.rpartition(".")[0]
+    top, package = module.partition(".")[0], _package_of(module)
     names: set[str] = set()
-    for node in ast.walk(ast.parse(path.read_bytes(), filename=module)):
+    for node in ast.walk(_syntax_tree(module)):
         if isinstance(node, ast.Import):
             names.update(alias.name for alias in node.names)
         elif isinstance(node, ast.ImportFrom):
@@ -117,6 +140,17 @@ def imported_modules(module: str) -> tuple[str, ...]:
             names.add(base)
             names.update(f"{base}.{alias.name}" for alias in node.names)  # `from pkg import submodule`
     return tuple(sorted(n for n in names if n.partition(".")[0] == top and _source_path_or_none(n) is not None))
+
+
+@functools.lru_cache(maxsize=None)
+def _syntax_tree(module: str) -> ast.Module:
+    """``module``'s parsed source (read once for its imports and its data files)."""
+    return ast.parse(_source_path(module).read_bytes(), filename=module)
+
+
+def _package_of(module: str) -> str:
+    """The package ``module`` lies in (itself for a package's ``__init__``)."""
+    return module if _source_path(module).name == "__init__.py" else module.rpartition(".")[0]
 
 
 @functools.lru_cache(maxsize=None)
@@ -134,7 +168,7 @@ def library_version(package: str) -> str:
 def cache_clear() -> None:
     """Forget this process's fingerprints (after a module was edited)."""
     importlib.invalidate_caches()
-    for cached in (source_hash, imported_modules, library_version, _source_path_or_none, package_hash):
+    for cached in (source_hash, imported_modules, library_version, _source_path_or_none, package_hash, data_files, _syntax_tree):
         cached.cache_clear()
 
 

@@ -1,6 +1,6 @@
 """What identifies a run in MLflow: its key params (robot, scenario, learner, optimizer, seed,
-...) as short params and tags; the keys of its whole configuration and of the package's code
-(a report reuses a finished run only if both match); and, in a ``--multirun``, the sweep it
+...) as short params and tags; the keys of its whole configuration and of the code it runs (a
+report reuses a finished run only if both match); and, in a ``--multirun``, the sweep it
 belongs to."""
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ from typing import Any
 
 from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
 KEY_GROUPS = ("learner", "classifier", "optimizer", "executor")
 SWEEP_TAG = "hri.sweep"
@@ -32,11 +32,30 @@ def config_key(cfg: DictConfig) -> str:
     return hashlib.sha256(json.dumps(kept, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
 
-def identity_tags(cfg: DictConfig) -> dict[str, str]:
-    """The run's configuration key and the package's code key."""
-    from hri_pipeline.pipeline.code_fingerprint import package_hash
+ENTRY_MODULE = "hri_pipeline.__main__"
+CONFIG_FILES_ENTRY = "hri_pipeline configs and PDDL"
 
-    return {CONFIG_KEY_TAG: config_key(cfg), CODE_KEY_TAG: package_hash()}
+
+def run_code_key(cfg: DictConfig) -> str:
+    """A short hash of the code a run of ``cfg`` executes: the fingerprints (``code_fingerprint``)
+    of the entry point, of its scenario kind's handler and of every module a ``_target_`` of the
+    configuration names (without its ``RUN_ENVIRONMENT``: results do not depend on the
+    executor), each with what it imports of the package; and a hash of the package's configs and
+    PDDL files, which a run may read by path. An edit to a module the run never imports (another
+    robot's world or skill) leaves it unchanged."""
+    from hri_pipeline.pipeline.code_fingerprint import CONFIG_FILES, fingerprints, package_hash, target_modules
+    from hri_pipeline.pipeline.runner import SCENARIO_HANDLERS
+
+    what = {k: v for k, v in OmegaConf.to_container(cfg, resolve=False).items() if k not in RUN_ENVIRONMENT}
+    handler = SCENARIO_HANDLERS.get(str(OmegaConf.select(cfg, "scenario.kind", default="")))
+    entries = fingerprints([ENTRY_MODULE, *([handler] if handler else []), *target_modules(what)])
+    entries[CONFIG_FILES_ENTRY] = package_hash(patterns=CONFIG_FILES)
+    return hashlib.sha256(json.dumps(entries, sort_keys=True).encode()).hexdigest()[:16]
+
+
+def identity_tags(cfg: DictConfig) -> dict[str, str]:
+    """The run's configuration key and the key of the code it runs."""
+    return {CONFIG_KEY_TAG: config_key(cfg), CODE_KEY_TAG: run_code_key(cfg)}
 
 
 def key_params(cfg: DictConfig) -> dict[str, str]:

@@ -90,3 +90,23 @@ def test_targets_resolve_to_their_defining_modules_and_libraries_to_versions():
     import sklearn as library
 
     assert sklearn == {VERSION_ENTRY: code_fingerprint.hri_pipeline.__version__, "sklearn.__version__": library.__version__}
+
+
+def test_a_data_file_a_module_names_is_part_of_its_fingerprint(fake_packages):
+    """A robot description loaded by a path relative to the module's package counts as code."""
+    package = fake_packages / "fp_data" / "sim"
+    (package / "assets").mkdir(parents=True)
+    (fake_packages / "fp_data" / "__init__.py").write_text("")
+    (package / "__init__.py").write_text("")
+    (package / "world.py").write_text('URDF = ("fp_data.sim", "assets/arm.urdf")\nOTHER = "not/a/file.urdf"\n')
+    (package / "assets" / "arm.urdf").write_text("<robot mass='1.0'/>\n")
+    before = fingerprints(["fp_data.sim.world"], package="fp_data")
+    assert set(before) == {VERSION_ENTRY, "fp_data.sim.world", "fp_data.sim/assets/arm.urdf"}
+    (package / "assets" / "arm.urdf").write_text("<robot mass='2.0'/>\n")
+    code_fingerprint.cache_clear()
+    assert changed_entries(before, fingerprints(["fp_data.sim.world"], package="fp_data")) == ["fp_data.sim/assets/arm.urdf"]
+
+
+def test_the_powercube_world_carries_its_robot_description():
+    assert "hri_pipeline.sim/assets/powercube/powercube_2dof.urdf" in fingerprints(["hri_pipeline.sim.arm"])
+    assert not [entry for entry in fingerprints(["hri_pipeline.sim.soccer"]) if "/" in entry]
