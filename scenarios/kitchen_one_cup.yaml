@@ -46,7 +46,7 @@ modes:
   greedy: {parameters: greedy, failures: priced}
   refined: {parameters: chain, failures: priced}   # subgoal refinement over the whole remaining chain
 baseline: greedy
-retry_penalty_s: 30.0          # a failed delivery: pick the cup up again and carry it (about one more delivery)
+retry_penalty_s: 45.0          # a failed episode is run again: about one more episode (greedy: 32.5 s; the paper 46.5 s)
 checks:                        # each arm skill's own failure model (unreachable, missed grasp, ...) guards
   pick_up: &arm_check          # where the base may stand:
     model: pick_up

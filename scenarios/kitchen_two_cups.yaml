@@ -56,7 +56,7 @@ modes:
   greedy: {parameters: greedy, failures: priced}
   refined: {parameters: chain, failures: priced}   # subgoal refinement over the whole remaining chain
 baseline: greedy
-retry_penalty_s: 30.0          # a failed delivery: pick the cup up again and carry it (about one more delivery)
+retry_penalty_s: 90.0          # a failed episode is run again: about one more episode (greedy: 60-83 s in the layouts; the paper 91.7 s)
 checks:                        # each arm skill's own failure model (unreachable, missed grasp, ...) guards
   pick_up: &arm_check          # where the base may stand:
     model: pick_up

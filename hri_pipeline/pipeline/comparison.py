@@ -7,7 +7,9 @@ A mode is compared with the scenario's baseline mode three ways:
 - **paired** (the paper's Table III figure): over the ``n_paired`` episodes where both
   succeeded, the mean times, the improvement 1 - mean(t_m / t_b) and a paired t-test;
 - **all episodes**: a failed episode costs its time until failure plus ``retry_penalty_s``,
-  so a mode cannot look faster by failing; the same improvement and t-test over every episode;
+  so a mode cannot look faster by failing, as long as the penalty is at least a completed
+  episode's time (``cheap_failure_warning`` says when it is not); the same improvement and
+  t-test over every episode;
 - **energy** (where the table has ``energy_j``): over the same paired episodes, the mean
   energies, the saving 1 - mean(e_m / e_b) and its paired t-test.
 
@@ -39,6 +41,19 @@ def paired_improvement(t_baseline: np.ndarray, t_mode: np.ndarray) -> tuple[floa
     if len(t_baseline) < 2 or np.allclose(t_mode - t_baseline, (t_mode - t_baseline)[0]):
         return improvement, float("nan")
     return improvement, float(stats.ttest_rel(t_mode, t_baseline).pvalue)
+
+
+def cheap_failure_warning(table: pd.DataFrame, retry_penalty_s: float) -> str | None:
+    """A warning where ``retry_penalty_s`` is shorter than some mode's mean completed episode:
+    a failure at the start would then cost less than finishing, and the all-episodes figure
+    could reward failing."""
+    done = table[table["success"].astype(bool)]
+    means = done.groupby("mode")["duration_s"].mean()
+    if means.empty or retry_penalty_s >= means.max():
+        return None
+    return (f"warning: retry_penalty_s ({retry_penalty_s:g} s) is shorter than a completed episode "
+            f"({means.idxmax()}: {means.max():.1f} s on average); an early failure costs less than "
+            "finishing, so the all-episodes figure can reward failing: declare a larger retry_penalty_s")
 
 
 @dataclass(frozen=True)

@@ -12,7 +12,11 @@ sweep its arm column towards it), and again wherever the path turns away by more
 ``turn_in_place_rad`` (a sharp corner). ``v_allowed`` brakes for the end of the path and for
 every corner ahead: a corner turning by theta is taken at most at the speed whose arc, at the
 base's turn rate limit, cuts the corner by ``corner_cut_m`` (radius cut / (1 / cos(theta / 2) - 1)),
-so the path's clearance from furniture minus that cut is what the base keeps.
+so the path's clearance from furniture minus that cut is what the base keeps. The end of the path
+is whichever is nearer, the path's remaining length or the goal itself: a base that cuts the
+corner onto a short final approach has less way left than its projection onto the path says, and
+braking for the longer of the two let it reach the goal at 0.3-0.4 m/s and coast up to 0.16 m
+past it, into a table standing just beyond.
 
 goto_pose's controller (``docking``, with its tolerances) ends the drive as a goto_pose to the
 goal ends: over the last ``handover_m`` once the base runs lined up along the path's last
@@ -105,7 +109,9 @@ class PathFollower:
         alpha = wrap(math.atan2(carrot[1] - state[1], carrot[0] - state[0]) - state[2])
         if self._turning or abs(alpha) > settings.turn_in_place_rad:
             self._turning = abs(alpha) > settings.resume_rad
-        v = 0.0 if self._turning else max(self._allowed_speed(s, remaining), settings.creep_mps) * max(0.0, math.cos(alpha))
+        to_goal = math.hypot(goal[0] - state[0], goal[1] - state[1])
+        v_allowed = max(self._allowed_speed(s, min(remaining, to_goal)), settings.creep_mps)
+        v = 0.0 if self._turning else v_allowed * max(0.0, math.cos(alpha))
         return self._ramp(v, settings.k_heading * alpha, dt_s)
 
     # -- parts -----------------------------------------------------------------------------
@@ -142,7 +148,8 @@ class PathFollower:
         return self._points[k] + t * (self._points[k + 1] - self._points[k])
 
     def _allowed_speed(self, s: float, remaining: float) -> float:
-        """Braking for the path's end (as goto_pose brakes for its goal) and each corner ahead."""
+        """Braking for the end ``remaining`` metres ahead (as goto_pose brakes for its goal) and
+        for each corner ahead."""
         lim = self.limits
         a_brake = self.docking.brake_decel_fraction * lim.a_max_mps2
         v = min(lim.v_max_mps, math.sqrt(2.0 * a_brake * remaining))

@@ -5,7 +5,7 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from hri_pipeline.pipeline.comparison import compare_modes, mcnemar_exact, oracle_share
+from hri_pipeline.pipeline.comparison import cheap_failure_warning, compare_modes, mcnemar_exact, oracle_share
 
 
 def table(rows):
@@ -55,6 +55,13 @@ def test_all_episodes_figure_charges_each_failure_its_time_plus_the_retry_penalt
 def test_a_retry_penalty_must_be_positive():
     with pytest.raises(ValueError, match="retry_penalty_s"):
         compare_modes(HAND_MADE, "greedy", "refined", retry_penalty_s=0.0)
+
+
+def test_a_retry_penalty_shorter_than_a_completed_episode_is_warned_about():
+    # refined's completed episodes last 8.67 s on average, greedy's 10.5 s
+    warning = cheap_failure_warning(HAND_MADE, retry_penalty_s=10.0)
+    assert warning is not None and "retry_penalty_s (10 s)" in warning and "greedy: 10.5 s" in warning
+    assert cheap_failure_warning(HAND_MADE, retry_penalty_s=10.5) is None
 
 
 def test_oracle_share_is_the_ratio_of_summed_gains_with_a_bootstrap_interval():

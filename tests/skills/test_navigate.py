@@ -77,6 +77,26 @@ def test_short_final_approach_next_to_a_table_corner_keeps_clear(b21):
     assert clearance(outcome, params, world.table_size_m) >= 0.08
 
 
+NEAR_WALL = {"table_a_x": 0.96, "table_a_y": -1.54, "table_b_x": -3.04, "table_b_y": -0.11}  # a's front 0.96 m from the wall
+
+
+@pytest.mark.parametrize("goal", [(0.368, -2.275, 1.285), (0.559, -2.145, 1.364)])
+def test_short_approach_between_a_table_and_the_wall_stops_at_the_goal_not_past_it(b21, goal):
+    """Round table a from behind to a stand pose below its front edge, the wall too close for
+    the long approach: the base cuts the corner onto the short approach and must brake for the
+    goal itself (it used to arrive at 0.3-0.4 m/s and coast up to 0.16 m on, into the table)."""
+    world, skill = b21
+    params = {"x": -0.197, "y": 0.194, "phi": 1.46, "v": 0.0, "x_g": goal[0], "y_g": goal[1], "phi_g": goal[2], **NEAR_WALL}
+    tolerance = skill.follower.docking.tolerance.position_m
+    for seed in range(4):
+        skill.reset_to(world, params)
+        outcome = skill.execute(world, params, np.random.default_rng(seed), record_trajectory=True)
+        assert outcome.success, (seed, outcome.failure)
+        assert clearance(outcome, params, world.table_size_m) >= skill.planner.body_radius_m
+        end = outcome.final_state
+        assert math.hypot(end["x"] - goal[0], end["y"] - goal[1]) <= tolerance + 0.02
+
+
 def test_same_seed_same_drive_whatever_ran_before(b21):
     world, skill = b21
 

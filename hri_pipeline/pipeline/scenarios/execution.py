@@ -19,7 +19,7 @@ import pandas as pd
 from hydra.utils import instantiate
 
 from hri_pipeline.pipeline import execution_plots
-from hri_pipeline.pipeline.comparison import ModeComparison, compare_modes, oracle_share
+from hri_pipeline.pipeline.comparison import ModeComparison, cheap_failure_warning, compare_modes, oracle_share
 from hri_pipeline.pipeline.context import RunContext
 from hri_pipeline.pipeline.errors import ConfigError
 from hri_pipeline.pipeline.evaluation import (
@@ -88,6 +88,8 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
     per_mode = _mode_summary(table, list(s.modes))
     comparisons = [compare_modes(table, s.baseline, m, s.retry_penalty_s) for m in s.modes if m != s.baseline]
     _report(ctx, s, per_mode, comparisons, results)
+    if warning := cheap_failure_warning(table, s.retry_penalty_s):
+        print(warning)
     if online is not None:
         report_online(ctx, s, online.blocks)
     if s.oracle.episodes:
