@@ -38,7 +38,7 @@ modes:
   greedy: {parameters: greedy, assertion: approach, failures: priced}
   refined: {parameters: refined, assertion: approach, failures: priced, risk_over_greedy_s: 0.5}
 baseline: greedy
-retry_penalty_s: 20.0          # a failed episode is tried again: about one more approach-and-dribble
+retry_penalty_s: 25.0          # a failed episode is tried again: one more approach-and-dribble (greedy: 23 s on average)
 models:                        # approach_ball is goto_pose towards the pose behind the ball
   approach_ball:
     action: goto_pose
