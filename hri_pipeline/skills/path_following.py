@@ -109,9 +109,10 @@ class PathFollower:
         alpha = wrap(math.atan2(carrot[1] - state[1], carrot[0] - state[0]) - state[2])
         if self._turning or abs(alpha) > settings.turn_in_place_rad:
             self._turning = abs(alpha) > settings.resume_rad
-        to_goal = math.hypot(goal[0] - state[0], goal[1] - state[1])
-        v_allowed = max(self._allowed_speed(s, min(remaining, to_goal)), settings.creep_mps)
-        v = 0.0 if self._turning else v_allowed * max(0.0, math.cos(alpha))
+        v = 0.0
+        if not self._turning:  # braking for the nearer of the path's end and the goal
+            to_goal = math.hypot(goal[0] - state[0], goal[1] - state[1])
+            v = max(self._allowed_speed(s, min(remaining, to_goal)), settings.creep_mps) * max(0.0, math.cos(alpha))
         return self._ramp(v, settings.k_heading * alpha, dt_s)
 
     # -- parts -----------------------------------------------------------------------------
