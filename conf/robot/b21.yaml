@@ -51,3 +51,4 @@ actions:
         omega_max_radps: ${robot.world.omega_max_radps}
     features:
       planner: ${robot.navigation}
+      merge_within_m: ${robot.actions.navigate.skill.pursuit.lookahead_m}   # corners within the pursuit's lookahead are one turn

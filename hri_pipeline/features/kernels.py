@@ -20,15 +20,17 @@ _jit = numba.njit(cache=True, error_model="numpy", nogil=True)
 
 
 @_jit
-def segment_geometry(vertices, counts, phi, phi_g):
+def segment_geometry(vertices, counts, phi, phi_g, merge_m):
     """For ``(n, m, 2)`` polylines of which the first ``counts`` vertices are the path (the rest
     repeat the last): each segment's length ``(n, m - 1)``, the unsigned turn at each inner
     vertex ``(n, m - 2)`` (0 past the path), the turn from ``phi`` into the first segment and
-    from the last segment into ``phi_g``."""
+    from the last segment into ``phi_g``, and the largest combined turn ``(n,)``: the signed
+    turns of consecutive inner vertices less than ``merge_m`` apart summed (a follower looking
+    that far ahead meets them as one turn), unsigned."""
     n, m = vertices.shape[0], vertices.shape[1]
     lengths = np.empty((n, m - 1))
     turns = np.zeros((n, max(m - 2, 0)))
-    start_turn, end_turn = np.empty(n), np.empty(n)
+    start_turn, end_turn, combined = np.empty(n), np.empty(n), np.zeros(n)
     heading = np.empty(m - 1)
     for i in range(n):
         for j in range(m - 1):
@@ -36,12 +38,16 @@ def segment_geometry(vertices, counts, phi, phi_g):
             dy = vertices[i, j + 1, 1] - vertices[i, j, 1]
             lengths[i, j] = math.sqrt(dx * dx + dy * dy)
             heading[j] = math.atan2(dy, dx)
+        run = 0.0
         for j in range(m - 2):
             if j + 1 <= counts[i] - 2:
-                turns[i, j] = abs(_wrap(heading[j + 1] - heading[j]))
+                signed = _wrap(heading[j + 1] - heading[j])
+                turns[i, j] = abs(signed)
+                run = run + signed if (j > 0 and lengths[i, j] < merge_m) else signed
+                combined[i] = max(combined[i], abs(run))
         start_turn[i] = abs(_wrap(heading[0] - phi[i]))
         end_turn[i] = abs(_wrap(phi_g[i] - heading[counts[i] - 2]))
-    return lengths, turns, start_turn, end_turn
+    return lengths, turns, start_turn, end_turn, combined
 
 
 @_jit

@@ -53,3 +53,35 @@ def test_missing_parameters_are_named(features):
     del cols["table_b_y"]
     with pytest.raises(KeyError, match=r"feature space 'path' needs parameters \['table_b_y'\]"):
         features.transform(cols)
+
+
+def test_corners_closer_than_the_lookahead_count_as_one_turn():
+    """Two left turns of 45 degrees 0.14 m apart are one 90 degree turn for a follower looking
+    0.5 m ahead; 1.4 m apart they are two; a left and a right turn close together cancel."""
+    from hri_pipeline.features.kernels import segment_geometry
+
+    def combined(vertices, merge_m=0.5):
+        v = np.array([vertices], dtype=float)
+        out = segment_geometry(v, np.array([len(vertices)]), np.zeros(1), np.zeros(1), merge_m)
+        return out[4][0]
+
+    close = [(0.0, 0.0), (2.0, 0.0), (2.1, 0.1), (2.1, 1.0)]
+    apart = [(0.0, 0.0), (2.0, 0.0), (3.0, 1.0), (3.0, 2.0)]
+    zigzag = [(0.0, 0.0), (2.0, 0.0), (2.1, 0.1), (3.0, 0.1)]
+    assert combined(close) == pytest.approx(math.pi / 2)
+    assert combined(close, merge_m=0.1) == pytest.approx(math.pi / 4)
+    assert combined(apart) == pytest.approx(math.pi / 4)
+    assert combined(zigzag) == pytest.approx(math.pi / 4)  # the first corner alone; the second undoes it
+    assert combined([(0.0, 0.0), (2.0, 0.0)]) == 0.0  # a straight path has no turn
+
+
+def test_the_b21_feature_space_merges_corners_within_the_pursuit_lookahead():
+    from hydra.utils import instantiate
+
+    from tests.conftest import compose_config
+
+    robot = compose_config(["robot=b21"]).robot
+    features = instantiate(robot.actions.navigate.features, _convert_="all")
+    assert features.merge_within_m == robot.actions.navigate.skill.pursuit.lookahead_m
+    with pytest.raises(ValueError, match="merge_within_m"):
+        PathFeatures(PathPlanner(), merge_within_m=-1.0)
