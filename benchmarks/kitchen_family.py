@@ -31,6 +31,7 @@ from hydra.utils import instantiate
 from omegaconf import OmegaConf
 
 from hri_pipeline.features import PathFeatures, TargetInBaseFrame
+from hri_pipeline.features.path import PATH_FEATURES
 from hri_pipeline.optimization import Bounds
 from hri_pipeline.pipeline.action_models import DurationPredictor
 from hri_pipeline.pipeline.failure_models import SuccessPredictor
@@ -75,7 +76,9 @@ def outcomes(features: np.ndarray, rng: np.random.Generator, skill: str) -> tupl
     """Synthetic durations (s) and successes of executions with these features."""
     n = len(features)
     if skill == "navigate":
-        length, _, start_turn, end_turn, corner_turn, max_corner, _, approach, _, found = features.T
+        f = dict(zip(PATH_FEATURES, features.T))
+        length, start_turn, end_turn, approach, found = (f[k] for k in ("path_length", "start_turn", "end_turn", "approach_m", "path_found"))
+        corner_turn, max_corner = f["corner_turn"], f["max_corner_turn"]
         t = 2.0 + length / 0.55 + 1.1 * start_turn + 0.8 * corner_turn + 1.5 * np.maximum(0.0, max_corner - 0.8)
         t += 0.9 * end_turn + 1.2 * (approach < 0.3)
         ok = found > 0.5
