@@ -77,11 +77,10 @@ def outcomes(features: np.ndarray, rng: np.random.Generator, skill: str) -> tupl
     n = len(features)
     if skill == "navigate":
         f = dict(zip(PATH_FEATURES, features.T))
-        length, start_turn, end_turn, approach, found = (f[k] for k in ("path_length", "start_turn", "end_turn", "approach_m", "path_found"))
-        corner_turn, max_corner = f["corner_turn"], f["max_corner_turn"]
-        t = 2.0 + length / 0.55 + 1.1 * start_turn + 0.8 * corner_turn + 1.5 * np.maximum(0.0, max_corner - 0.8)
-        t += 0.9 * end_turn + 1.2 * (approach < 0.3)
-        ok = found > 0.5
+        t = (2.0 + f["path_length"] / 0.55 + 1.1 * f["start_turn"] + 0.8 * f["corner_turn"]
+             + 1.5 * np.maximum(0.0, f["max_corner_turn"] - 0.8))
+        t += 0.9 * f["end_turn"] + 1.2 * (f["approach_m"] < 0.3)
+        ok = f["path_found"] > 0.5
     else:
         distance, bearing, forward, lateral = features.T
         t = (5.0 if skill == "pick_up" else 4.0) + 2.5 * np.abs(bearing) + 6.0 * np.maximum(0.0, distance - 0.75)
