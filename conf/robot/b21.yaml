@@ -52,3 +52,6 @@ actions:
     features:
       planner: ${robot.navigation}
       merge_within_m: ${robot.actions.navigate.skill.pursuit.lookahead_m}   # corners within the pursuit's lookahead are one turn
+      top_speed_mps: ${robot.actions.navigate.skill.goto_pose.v_max_mps}       # nominal_s: the path at the drive's top speed,
+      turn_rate_radps: ${robot.actions.navigate.skill.goto_pose.omega_max_radps}  # its in-place turns at the top turn rate
+      turn_in_place_rad: ${robot.actions.navigate.skill.pursuit.turn_in_place_rad}  # (start turns beyond this, and the end turn)

@@ -16,7 +16,12 @@ on the parameter columns and describes the path the skill will drive:
   0.9 rad corners 0.2 m apart stop the base for a turn in place that neither alone would;
 - ``approach_m``: the straight final approach along the goal heading; ``v``: start speed;
 - ``path_found``: 0 where no collision-free path exists (the skill fails at once as
-  ``unreachable``; the other columns then describe the straight segment), for failure models.
+  ``unreachable``; the other columns then describe the straight segment), for failure models;
+- ``nominal_s``: the drive's nominal time, the path at ``top_speed_mps`` plus the turns the
+  follower makes in place at ``turn_rate_radps``: the start turn where it exceeds
+  ``turn_in_place_rad`` and the end turn (a path without a straight approach arrives facing
+  away from the goal heading and turns there). A model tree's linear leaves extrapolate along
+  it where its data are thin, e.g. a stand pose next to a wall that no approach fits.
 
 All angles are unsigned (left and right turns cost the same).
 """
@@ -32,7 +37,7 @@ from hri_pipeline.features.base import Columns, gather
 
 PATH_FEATURES = (
     "path_length", "straight_m", "start_turn", "end_turn", "corner_turn", "max_corner_turn", "combined_turn",
-    "n_corners", "approach_m", "v", "path_found",
+    "n_corners", "approach_m", "v", "path_found", "nominal_s",
 )
 
 
@@ -46,6 +51,9 @@ class PathFeatures:
         goal: Sequence[str] = ("x_g", "y_g", "phi_g"),
         tables: Sequence[Sequence[str]] = (("table_a_x", "table_a_y"), ("table_b_x", "table_b_y")),
         merge_within_m: float = 0.5,
+        top_speed_mps: float = 0.7,
+        turn_rate_radps: float = 1.0,
+        turn_in_place_rad: float = 0.8,
     ) -> None:
         if len(start) != 4 or len(goal) != 3:
             raise ValueError("start names (x, y, phi, v) and goal (x, y, phi) parameters")
@@ -53,8 +61,15 @@ class PathFeatures:
             raise ValueError("tables must name (x, y) parameters per table")
         if not merge_within_m >= 0.0:
             raise ValueError(f"merge_within_m must be >= 0, got {merge_within_m}")
+        if not (top_speed_mps > 0.0 and turn_rate_radps > 0.0 and turn_in_place_rad >= 0.0):
+            raise ValueError(
+                f"top_speed_mps and turn_rate_radps must be > 0 and turn_in_place_rad >= 0, got "
+                f"{top_speed_mps}, {turn_rate_radps}, {turn_in_place_rad}"
+            )
         self.planner = planner
         self.merge_within_m = float(merge_within_m)
+        self.top_speed_mps, self.turn_rate_radps = float(top_speed_mps), float(turn_rate_radps)
+        self.turn_in_place_rad = float(turn_in_place_rad)
         self.start, self.goal = tuple(start), tuple(goal)
         self.tables = tuple(tuple(pair) for pair in tables)
         self.required_parameters = self.start + self.goal + tuple(p for pair in self.tables for p in pair)
@@ -70,8 +85,10 @@ class PathFeatures:
             np.ascontiguousarray(paths.vertices, dtype=float), counts, np.ascontiguousarray(phi),
             np.ascontiguousarray(phi_g), self.merge_within_m,
         )
+        path_length = lengths.sum(axis=1)
+        in_place_rad = np.where(start_turn > self.turn_in_place_rad, start_turn, 0.0) + end_turn
         return np.column_stack((
-            lengths.sum(axis=1),
+            path_length,
             np.hypot(x_g - x, y_g - y),
             start_turn,
             end_turn,
@@ -82,4 +99,5 @@ class PathFeatures:
             paths.approach_m,
             v,
             paths.found.astype(float),
+            path_length / self.top_speed_mps + in_place_rad / self.turn_rate_radps,
         ))

@@ -85,3 +85,40 @@ def test_the_b21_feature_space_merges_corners_within_the_pursuit_lookahead():
     assert features.merge_within_m == robot.actions.navigate.skill.pursuit.lookahead_m
     with pytest.raises(ValueError, match="merge_within_m"):
         PathFeatures(PathPlanner(), merge_within_m=-1.0)
+
+
+def test_nominal_time_is_the_path_at_top_speed_plus_the_turns_made_in_place():
+    """2 m straight ahead at 0.5 m/s: 4 s. A start turn below the in-place threshold costs
+    nothing (the follower turns while driving), one above it is turned in place at the turn
+    rate, and so is the end turn of a path that arrives facing away from the goal heading."""
+    features = PathFeatures(PathPlanner(), top_speed_mps=0.5, turn_rate_radps=0.5, turn_in_place_rad=0.8)
+    nominal = lambda X: X[:, features.names.index("nominal_s")]  # noqa: E731
+    f = lambda X, name: X[:, features.names.index(name)]  # noqa: E731
+    # no tables near the drives: (x, y, phi, v, x_g, y_g, phi_g, tables)
+    far = (-2.5, 2.0, 2.5, 2.0)
+    X = features.transform(columns([
+        (0.0, -2.0, 0.0, 0.0, 2.0, -2.0, 0.0, *far),        # straight ahead, arriving along the goal heading
+        (0.0, -2.0, 0.5, 0.0, 2.0, -2.0, 0.0, *far),        # starts turned by 0.5 rad: below the threshold
+        (0.0, -2.0, UP, 0.0, 2.0, -2.0, 0.0, *far),         # starts facing away by pi/2: turned in place
+    ]))
+    assert f(X, "start_turn") == pytest.approx([0.0, 0.5, UP], abs=1e-6)
+    expected = f(X, "path_length") / 0.5 + np.array([0.0, 0.0, UP]) / 0.5 + f(X, "end_turn") / 0.5
+    assert nominal(X) == pytest.approx(expected)
+    assert nominal(X)[0] == pytest.approx(4.0, abs=1e-6)
+    assert nominal(X)[1] == pytest.approx(nominal(X)[0], abs=1e-3)
+    assert nominal(X)[2] > nominal(X)[0] + UP / 0.5 - 1e-6
+    for bad in ({"top_speed_mps": 0.0}, {"turn_rate_radps": -1.0}, {"turn_in_place_rad": -0.1}):
+        with pytest.raises(ValueError, match="top_speed_mps and turn_rate_radps"):
+            PathFeatures(PathPlanner(), **bad)
+
+
+def test_the_b21_nominal_time_uses_the_drive_s_own_limits():
+    from hydra.utils import instantiate
+
+    from tests.conftest import compose_config
+
+    robot = compose_config(["robot=b21"]).robot
+    features = instantiate(robot.actions.navigate.features, _convert_="all")
+    assert features.top_speed_mps == robot.actions.navigate.skill.goto_pose.v_max_mps
+    assert features.turn_rate_radps == robot.actions.navigate.skill.goto_pose.omega_max_radps
+    assert features.turn_in_place_rad == robot.actions.navigate.skill.pursuit.turn_in_place_rad
