@@ -30,3 +30,25 @@ def test_kitchen_family_objective_prices_stand_poses_and_rejects_unreachable_one
     assert finite.any() and not finite.all()  # some stand poses pass every check, some do not
     # eight steps of at least a second each (synthetic durations are >= 1 s)
     assert (cost[finite] >= 8.0).all()
+
+
+@pytest.fixture()
+def energy_levers(monkeypatch):
+    monkeypatch.syspath_prepend(str(BENCHMARKS))
+    import bench_energy_levers
+
+    return bench_energy_levers
+
+
+def test_a_stretched_plan_takes_longer_and_the_planner_is_restored_after(energy_levers):
+    import hri_pipeline.skills.joint_trajectory as joint_trajectory
+
+    original = joint_trajectory.min_sync_time_s
+    plain = energy_levers.letter_reaches(3)
+    with energy_levers.stretched(0.1):
+        slower = energy_levers.letter_reaches(3)
+    assert joint_trajectory.min_sync_time_s is original
+    assert len(plain) == len(slower) == 3
+    for a, b in zip(plain, slower):
+        assert b["duration_s"] > a["duration_s"]
+        assert b["energy_j"] < a["energy_j"]  # the bang-bang profile shed some of its peak speed
