@@ -24,6 +24,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 from typing import Callable, Iterator
+from unittest import mock
 
 import numpy as np
 from hydra import compose, initialize_config_dir
@@ -69,18 +70,11 @@ def letter_reaches(n: int) -> list[dict]:
     return rows
 
 
-class stretched:
-    """Plan every synchronised joint trajectory ``stretch`` longer than time-optimal (what-if)."""
-
-    def __init__(self, stretch: float) -> None:
-        self.stretch, self.original = stretch, joint_trajectory.min_sync_time_s
-
-    def __enter__(self) -> None:
-        original, factor = self.original, 1.0 + self.stretch
-        joint_trajectory.min_sync_time_s = lambda *args: original(*args) * factor
-
-    def __exit__(self, *exc: object) -> None:
-        joint_trajectory.min_sync_time_s = self.original
+def stretched(stretch: float):
+    """Within the context, every synchronised joint trajectory is planned ``stretch`` longer
+    than time-optimal (what-if)."""
+    original = joint_trajectory.min_sync_time_s
+    return mock.patch.object(joint_trajectory, "min_sync_time_s", lambda *args: original(*args) * (1.0 + stretch))
 
 
 def settings(n: int) -> Iterator[tuple[str, str, Callable[[], list[dict]]]]:

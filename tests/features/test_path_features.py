@@ -92,7 +92,6 @@ def test_nominal_time_is_the_path_at_top_speed_plus_the_turns_made_in_place():
     nothing (the follower turns while driving), one above it is turned in place at the turn
     rate, and so is the end turn of a path that arrives facing away from the goal heading."""
     features = PathFeatures(PathPlanner(), top_speed_mps=0.5, turn_rate_radps=0.5, turn_in_place_rad=0.8)
-    nominal = lambda X: X[:, features.names.index("nominal_s")]  # noqa: E731
     f = lambda X, name: X[:, features.names.index(name)]  # noqa: E731
     # no tables near the drives: (x, y, phi, v, x_g, y_g, phi_g, tables)
     far = (-2.5, 2.0, 2.5, 2.0)
@@ -103,10 +102,10 @@ def test_nominal_time_is_the_path_at_top_speed_plus_the_turns_made_in_place():
     ]))
     assert f(X, "start_turn") == pytest.approx([0.0, 0.5, UP], abs=1e-6)
     expected = f(X, "path_length") / 0.5 + np.array([0.0, 0.0, UP]) / 0.5 + f(X, "end_turn") / 0.5
-    assert nominal(X) == pytest.approx(expected)
-    assert nominal(X)[0] == pytest.approx(4.0, abs=1e-6)
-    assert nominal(X)[1] == pytest.approx(nominal(X)[0], abs=1e-3)
-    assert nominal(X)[2] > nominal(X)[0] + UP / 0.5 - 1e-6
+    assert f(X, "nominal_s") == pytest.approx(expected)
+    assert f(X, "nominal_s")[0] == pytest.approx(4.0, abs=1e-6)
+    assert f(X, "nominal_s")[1] == pytest.approx(f(X, "nominal_s")[0], abs=1e-3)
+    assert f(X, "nominal_s")[2] > f(X, "nominal_s")[0] + UP / 0.5 - 1e-6
     for bad in ({"top_speed_mps": 0.0}, {"turn_rate_radps": -1.0}, {"turn_in_place_rad": -0.1}):
         with pytest.raises(ValueError, match="top_speed_mps and turn_rate_radps"):
             PathFeatures(PathPlanner(), **bad)
