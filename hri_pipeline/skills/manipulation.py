@@ -21,9 +21,14 @@ and a fixed pitch below the horizontal (the world's ``tool_pitch_rad``):
   point is within ``grasp_tolerance_m`` of the cup's grasp point; a miss backs up, looks at
   the cup again and tries ``regrasps`` more times), lift, back to the stow (carry) pose;
   success iff the cup is held at the end.
-* ``put_down``: from the carry pose to ``lift_m`` above the spot, lower, release, lift off
+* ``put_down``: from the carry pose to above the spot, lower, release, lift off
   by ``approach_m``, back to stow; success iff the cup then stands upright at the spot (checked at
   least ``settle_s`` after the release).
+
+A held cup swings between the table and the carry pose with its bottom ``lift_clearance_m``
+above the top of the cups standing on the table (the world's ``cup_height_m``): lower, it
+sweeps through a cup standing beside it. A skill that leaves another cup tipped over that was
+standing when it began has failed (``knocked_over``): the plan needed that cup where it was.
 """
 
 from __future__ import annotations
@@ -52,6 +57,7 @@ FAILURE_GRASP_MISSED = "grasp_missed"
 FAILURE_NOT_HOLDING = "not_holding"
 FAILURE_DROPPED = "dropped"
 FAILURE_MISPLACED = "misplaced"
+FAILURE_KNOCKED_OVER = "knocked_over"
 
 
 @dataclass(frozen=True)
@@ -190,7 +196,7 @@ class _ManipulationSkill:
     def __init__(
         self,
         approach_m: float = 0.10,
-        lift_m: float = 0.08,
+        lift_clearance_m: float = 0.04,
         grasp_tolerance_m: float = 0.025,
         place_tolerance_m: float = 0.03,
         upright_tolerance_rad: float = 0.15,
@@ -198,12 +204,16 @@ class _ManipulationSkill:
         tolerances: ArmTolerances = ArmTolerances(),
     ) -> None:
         self.approach_m = float(approach_m)
-        self.lift_m = float(lift_m)
+        self.lift_clearance_m = float(lift_clearance_m)
         self.grasp_tolerance_m = float(grasp_tolerance_m)
         self.place_tolerance_m = float(place_tolerance_m)
         self.upright_tolerance_rad = float(upright_tolerance_rad)
         self.settle_s = float(settle_s)
         self.arm = ArmController(tolerances)
+
+    def lift_m(self, world: KitchenWorld) -> float:
+        """How far above the table a held cup's bottom is carried off and onto it."""
+        return world.cup_height_m + self.lift_clearance_m
 
     def start_state(self, world: KitchenWorld) -> dict[str, float]:
         """The base pose ``x, y, phi`` as the world is now."""
@@ -234,13 +244,22 @@ class _ManipulationSkill:
         rng: np.random.Generator,
         record_trajectory: bool = False,
     ) -> Outcome:
-        """Run the skill's motion (``_run``) from the current state; its failure cause or None."""
+        """Run the skill's motion (``_run``) from the current state; its failure cause or None
+        (``knocked_over`` if it moved nothing else wrong but tipped over another cup)."""
         check_params(self, params)
         world.begin_episode(rng)
         start_s = world.time_s
         world.reset_energy()
+        own = self._own_cup(world, params)
+        standing = [c for c in world.cup_names if c != own and world.cup_tilt_rad(c) <= self.upright_tolerance_rad]
         failure = self._run(world, params, rng)
+        if failure is None and any(world.cup_tilt_rad(c) > self.upright_tolerance_rad for c in standing):
+            failure = FAILURE_KNOCKED_OVER
         return self._outcome(world, start_s, failure)
+
+    def _own_cup(self, world: KitchenWorld, params: Mapping[str, float]) -> str | None:
+        """The cup the skill works on (the one standing nearest the target point)."""
+        return world.nearest_cup(np.array((params["obj_x"], params["obj_y"], params["obj_z"])))
 
     def _run(self, world: KitchenWorld, params: Mapping[str, float], rng: np.random.Generator) -> str | None:
         raise NotImplementedError
@@ -300,7 +319,7 @@ class PickUp(_ManipulationSkill):
                 break
         else:
             return FAILURE_GRASP_MISSED
-        failure = self.arm.move_tool(world, g.offset(up_m=self.lift_m), g.yaw_rad, rng)
+        failure = self.arm.move_tool(world, g.offset(up_m=self.lift_m(world)), g.yaw_rad, rng)
         failure = failure or self.arm.move_joints(world, world.rest_q_rad, rng)
         if failure is not None:
             return failure
@@ -313,6 +332,9 @@ class PutDown(_ManipulationSkill):
 
     name = "put_down"
 
+    def _own_cup(self, world: KitchenWorld, params: Mapping[str, float]) -> str | None:
+        return world.held_cup
+
     def _place_cup(self, world: KitchenWorld, cup: str, params: Mapping[str, float]) -> None:
         world.attach_cup(cup)  # the start state of put_down: the cup in the hand, arm stowed
 
@@ -322,7 +344,7 @@ class PutDown(_ManipulationSkill):
             return FAILURE_NOT_HOLDING
         g = approach_geometry(world, params, rng, world.held_cup_bottom_in_tool())
         clearance_m = 0.005  # release just above the table
-        for target in (g.offset(up_m=self.lift_m), g.offset(up_m=clearance_m)):
+        for target in (g.offset(up_m=self.lift_m(world)), g.offset(up_m=clearance_m)):
             failure = self.arm.move_tool(world, target, g.yaw_rad, rng)
             if failure is not None:
                 return failure

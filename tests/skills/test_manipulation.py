@@ -11,7 +11,7 @@ import pytest
 from hri_pipeline.sim.kitchen import KitchenWorld
 from hri_pipeline.skills.base import FAILURE_UNREACHABLE, Skill
 from hri_pipeline.skills.goto_pose import GotoPose
-from hri_pipeline.skills.manipulation import FAILURE_NOT_HOLDING, ArmController, ArmTolerances, PickUp, PutDown, Reach
+from hri_pipeline.skills.manipulation import FAILURE_KNOCKED_OVER, FAILURE_NOT_HOLDING, ArmController, ArmTolerances, PickUp, PutDown, Reach
 
 
 @pytest.fixture(scope="module")
@@ -192,3 +192,26 @@ def test_a_missed_grasp_looks_again_and_retries():
     assert rescued >= 2
     with pytest.raises(ValueError, match="regrasps"):
         PickUp(regrasps=-1)
+
+
+def test_a_cup_carried_off_clears_the_cup_beside_it():
+    """The base stands right of both cups and picks up the left one: swung to the carry pose
+    with its bottom below the neighbour's top, the held cup tips the neighbour over and the
+    pick-up fails as ``knocked_over`` (the plan needed that cup standing); lifted clear of it
+    (the default clearance) the neighbour stays standing."""
+    belief = {"robot.x": -1.89, "robot.y": 0.512, "robot.phi": 1.481, "table_a.x": -2.4, "table_a.y": 1.2, "table_a.z": 0.625,
+              "table_b.x": 2.0, "table_b.y": 1.2, "table_b.z": 0.625,
+              "cup1.x": -2.497, "cup1.y": 1.025, "cup1.z": 0.625, "cup2.x": -2.308, "cup2.y": 1.094, "cup2.z": 0.625}
+    with KitchenWorld(arm_rated_tool_m=(0.8, 0.0, 0.7)) as w:
+        p = params(w, belief["robot.x"], belief["robot.y"], belief["robot.phi"], belief["cup1.x"], belief["cup1.y"])
+        outcomes = {}
+        for clearance in (-0.03, PickUp().lift_clearance_m):
+            outcomes[clearance] = []
+            for seed in range(4):
+                w.apply_belief(belief)
+                outcome = PickUp(lift_clearance_m=clearance).execute(w, p, np.random.default_rng(seed))
+                outcomes[clearance].append((outcome.failure, w.held_cup, w.cup_tilt_rad("cup2") > 0.5))
+    low, clear = outcomes.values()
+    assert sum(tipped for *_, tipped in low) >= 2
+    assert all(failure == FAILURE_KNOCKED_OVER for failure, _, tipped in low if tipped)
+    assert clear == [(None, "cup1", False)] * 4
