@@ -194,24 +194,36 @@ def test_a_missed_grasp_looks_again_and_retries():
         PickUp(regrasps=-1)
 
 
-def test_a_cup_carried_off_clears_the_cup_beside_it():
-    """The base stands right of both cups and picks up the left one: swung to the carry pose
-    with its bottom below the neighbour's top, the held cup tips the neighbour over and the
-    pick-up fails as ``knocked_over`` (the plan needed that cup standing); lifted clear of it
-    (the default clearance) the neighbour stays standing."""
-    belief = {"robot.x": -1.89, "robot.y": 0.512, "robot.phi": 1.481, "table_a.x": -2.4, "table_a.y": 1.2, "table_a.z": 0.625,
-              "table_b.x": 2.0, "table_b.y": 1.2, "table_b.z": 0.625,
-              "cup1.x": -2.497, "cup1.y": 1.025, "cup1.z": 0.625, "cup2.x": -2.308, "cup2.y": 1.094, "cup2.z": 0.625}
+
+NEIGHBOUR_CASES = {  # base right of both cups, working the left one (pick_up: from a development episode; put_down: a random search)
+    "pick_up": (PickUp, (-1.89, 0.512, 1.481), (-2.497, 1.025), (-2.308, 1.094), (-2.4, 1.2)),
+    "put_down": (PutDown, (-1.638, 0.3413, 1.4769), (-2.4443, 1.135), (-2.2087, 1.2135), (-2.354, 1.1679)),
+}
+
+
+@pytest.mark.parametrize("case", sorted(NEIGHBOUR_CASES))
+def test_a_carried_cup_clears_the_cup_beside_it(case):
+    """Swung between the table and the carry pose with its bottom below the top of the cup
+    standing beside it, the held cup tips that cup over and the skill fails as
+    ``knocked_over`` (the plan needed that cup standing); lifted clear of it (the default
+    clearance) the neighbour stays standing and the skill succeeds."""
+    skill_type, (bx, by, bphi), target, neighbour, (tx, ty) = NEIGHBOUR_CASES[case]
+    holding = skill_type is PutDown
+    belief = {"robot.x": bx, "robot.y": by, "robot.phi": bphi, "table_a.x": tx, "table_a.y": ty, "table_a.z": 0.625,
+              "table_b.x": tx + 4.0, "table_b.y": ty, "table_b.z": 0.625, "cup1.x": neighbour[0], "cup1.y": neighbour[1],
+              "cup1.z": 0.625, "cup2.x": 9.0 if holding else target[0], "cup2.y": 9.0 if holding else target[1], "cup2.z": 0.625}
+    outcomes = {}
     with KitchenWorld(arm_rated_tool_m=(0.8, 0.0, 0.7)) as w:
-        p = params(w, belief["robot.x"], belief["robot.y"], belief["robot.phi"], belief["cup1.x"], belief["cup1.y"])
-        outcomes = {}
-        for clearance in (-0.03, PickUp().lift_clearance_m):
+        p = params(w, bx, by, bphi, *target)
+        for clearance in (-0.03, skill_type().lift_clearance_m):
             outcomes[clearance] = []
             for seed in range(4):
                 w.apply_belief(belief)
-                outcome = PickUp(lift_clearance_m=clearance).execute(w, p, np.random.default_rng(seed))
-                outcomes[clearance].append((outcome.failure, w.held_cup, w.cup_tilt_rad("cup2") > 0.5))
+                if holding:
+                    w.attach_cup("cup2")
+                outcome = skill_type(lift_clearance_m=clearance).execute(w, p, np.random.default_rng(seed))
+                outcomes[clearance].append((outcome.failure, w.cup_tilt_rad("cup1") > 0.5))
     low, clear = outcomes.values()
-    assert sum(tipped for *_, tipped in low) >= 2
-    assert all(failure == FAILURE_KNOCKED_OVER for failure, _, tipped in low if tipped)
-    assert clear == [(None, "cup1", False)] * 4
+    assert sum(tipped for _, tipped in low) >= 2
+    assert all(failure == FAILURE_KNOCKED_OVER for failure, tipped in low if tipped)
+    assert clear == [(None, False)] * 4
