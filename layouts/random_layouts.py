@@ -3,8 +3,8 @@ tuned for.
 
 Each layout places the two tables (1.5 x 1.0 m, axis-aligned, worked from their -y side) at
 random in the 8 x 6 m room, where the B21's path planner accepts them (inside the room, more
-than 1 m apart), with room for the stand poses on their -y side, and starts the robot at
-least 0.6 m from both. The scenario file starts from ``kitchen_two_cups`` and narrows its
+than 1 m apart) wherever the belief sampler's jitter moves them, with room for the stand poses
+on their -y side, and starts the robot at least 0.6 m from both. The scenario file starts from ``kitchen_two_cups`` and narrows its
 belief sampler to the layout (tables +-5 cm, robot +-10 cm); cups and spots stay relative to
 their tables.
 
@@ -15,6 +15,7 @@ Usage: ``python layouts/random_layouts.py OUT_DIR [--count 8] [--seed 20261222]`
 from __future__ import annotations
 
 import argparse
+import itertools
 from pathlib import Path
 
 import numpy as np
@@ -25,13 +26,16 @@ TABLE_X = (-3.2, 3.2)
 TABLE_Y = (-1.55, 2.45)  # the stand poses reach 1.1 m below a table's centre, 0.3 m from the wall
 ROBOT_X, ROBOT_Y = (-3.5, 3.5), (-2.6, 2.6)
 HALF_TABLE = np.array((0.75, 0.5))
+TABLE_JITTER_M, ROBOT_JITTER_M = 0.05, 0.1  # the belief sampler's +- range around the layout
+JITTER_CORNERS = np.array(list(itertools.product((-TABLE_JITTER_M, TABLE_JITTER_M), repeat=4))).reshape(-1, 2, 2)
 
 
 def random_layout(rng: np.random.Generator, planner: PathPlanner) -> tuple[np.ndarray, np.ndarray]:
-    """Two table centres the planner accepts and a robot start 0.6 m clear of both."""
+    """Two table centres the planner accepts at every corner of the sampler's jitter, and a
+    robot start 0.6 m clear of both."""
     while True:
         tables = np.stack([rng.uniform(*TABLE_X, 2), rng.uniform(*TABLE_Y, 2)], axis=-1)
-        if planner.layouts_ok(tables[None])[0]:
+        if planner.layouts_ok(tables[None] + JITTER_CORNERS).all():
             break
     while True:
         robot = np.array([rng.uniform(*ROBOT_X), rng.uniform(*ROBOT_Y)])
@@ -63,9 +67,9 @@ task:
     spot_b1: {{x: {bx - 0.2:.2f}, y: {by - 0.1:.2f}}}
     spot_b2: {{x: {bx + 0.2:.2f}, y: {by - 0.05:.2f}}}
   belief_sampler:
-    robot: {{x: {span(rx, 0.1)}, y: {span(ry, 0.1)}}}
-    table_a: {{x: {span(ax, 0.05)}, y: {span(ay, 0.05)}}}
-    table_b: {{x: {span(bx, 0.05)}, y: {span(by, 0.05)}}}
+    robot: {{x: {span(rx, ROBOT_JITTER_M)}, y: {span(ry, ROBOT_JITTER_M)}}}
+    table_a: {{x: {span(ax, TABLE_JITTER_M)}, y: {span(ay, TABLE_JITTER_M)}}}
+    table_b: {{x: {span(bx, TABLE_JITTER_M)}, y: {span(by, TABLE_JITTER_M)}}}
 """
 
 

@@ -52,8 +52,30 @@ def build_tasks(ctx: RunContext, s: ExecutionScenario) -> list[EpisodeTask]:
     finally:
         if starts is not None:
             starts.close()
-    return [EpisodeTask(i, planned.instantiate_for(b), belief=b if task.apply_belief else None)
+    tasks = [EpisodeTask(i, planned.instantiate_for(b), belief=b if task.apply_belief else None)
             for i, b in zip(episode_ids(s), beliefs)]
+    check_step_contexts(ctx, s, tasks)
+    return tasks
+
+
+def check_step_contexts(ctx: RunContext, s: ExecutionScenario, tasks: Sequence[EpisodeTask]) -> None:
+    """Every step of every episode whose skill checks the context the belief binds
+    (``check_context``: navigate's table layout) accepts it, else a ``ConfigError`` naming the
+    scenario and the episode: a belief sampler that can draw a room the skill refuses is bad
+    input, not a failed execution."""
+    skills: dict[str, Any] = {}
+    for t in tasks:
+        low, high = t.plan.bounds
+        for step, params in zip(t.plan.steps, t.plan.parameters_for((low + high) / 2.0)):
+            if step.skill not in skills:
+                skills[step.skill] = instantiate(dict(ctx.action(step.skill).collection.skill), _convert_="all")
+            check = getattr(skills[step.skill], "check_context", None)
+            if check is None:
+                continue
+            try:
+                check(params)
+            except ValueError as error:
+                raise ConfigError(f"scenario {s.name!r}, episode {t.episode} (task.belief_sampler draws it): {error}") from error
 
 
 class PhysicalStarts:

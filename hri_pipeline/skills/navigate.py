@@ -52,6 +52,10 @@ class Navigate:
         """The ``(2, 2)`` table centres the parameters give."""
         return np.array([(params[f"{t}_x"], params[f"{t}_y"]) for t in TABLES], dtype=float)
 
+    def check_context(self, params: Mapping[str, float]) -> None:
+        """Raise ``LayoutError`` if the planner refuses the tables the parameters give."""
+        self.planner.check_layout(self.tables(params), TABLES)
+
     def start_state(self, world: KitchenWorld) -> dict[str, float]:
         """The base state ``x, y, phi, v`` as the world is now."""
         return world.robot_state().as_dict()
@@ -87,7 +91,7 @@ class Navigate:
         check_params(self, params)
         tables = self.tables(params)
         self._check_world(world, tables)
-        self.planner.check_layout(tables, TABLES)
+        self.check_context(params)
         paths = self.planner.plan(
             np.array([[params["x"], params["y"]]]), np.array([[params["x_g"], params["y_g"], params["phi_g"]]]), tables[None]
         )

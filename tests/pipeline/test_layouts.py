@@ -36,10 +36,10 @@ def test_layout_is_an_execution_scenario_the_planner_accepts(name, planner):
 
 
 def test_random_layouts_are_execution_scenarios_the_planner_accepts(tmp_path, planner):
-    subprocess.run([sys.executable, str(LAYOUTS / "random_layouts.py"), str(tmp_path), "--count", "4", "--seed", "7"],
+    subprocess.run([sys.executable, str(LAYOUTS / "random_layouts.py"), str(tmp_path), "--count", "8", "--seed", "20261228"],
                    check=True, capture_output=True)
     names = sorted(p.stem for p in (tmp_path / "scenario").glob("*.yaml"))
-    assert names == [f"kitchen_two_cups_random{i}" for i in range(4)]
+    assert names == [f"kitchen_two_cups_random{i}" for i in range(8)]
     for name in names:
         check_layout_scenario(name, tmp_path, planner)
 
@@ -60,3 +60,23 @@ def check_layout_scenario(name, searchpath, planner):
     for t in ("table_a", "table_b"):  # the example lies within its ranges
         for a in ("x", "y"):
             assert sampler[f"{t}.{a}"]["low"] <= example[f"{t}.{a}"] <= sampler[f"{t}.{a}"]["high"]
+
+
+def test_a_sampler_that_can_draw_tables_too_close_is_an_error_naming_the_episode(tmp_path):
+    """Table b's left edge lands 0.7-1.1 m right of table a's: the episodes whose tables come
+    closer than the planner's 1 m are refused before any runs, with the scenario and episode."""
+    from hri_pipeline.pipeline.context_builder import build_context
+    from hri_pipeline.pipeline.errors import ConfigError
+    from hri_pipeline.pipeline.execution_setup import build_tasks
+
+    (tmp_path / "scenario").mkdir()
+    (tmp_path / "scenario" / "kitchen_two_cups_close.yaml").write_text(
+        "defaults:\n  - kitchen_two_cups\n  - _self_\nname: kitchen_two_cups_close\n"
+        "task:\n  belief_sampler:\n    table_a: {x: {low: -1.6, high: -1.4}, y: {low: 1.4, high: 1.5}}\n"
+        "    table_b: {x: {low: 0.8, high: 1.0}, y: {low: 1.4, high: 1.5}}\n")
+    cfg = compose_config(["robot=b21", "scenario=kitchen_two_cups_close", f"hydra.searchpath=[file://{tmp_path}]",
+                          "scenario.episodes=20"])
+    scenario = load_scenario(OmegaConf.to_container(cfg.scenario, resolve=True))
+    with pytest.raises(ConfigError, match=r"scenario 'kitchen_two_cups_close', episode \d+ .*table_a at .* and table_b at "
+                                          r".* are 0\.\d\d m apart; navigation needs at least 1 m"):
+        build_tasks(build_context(cfg, scenario), scenario)
