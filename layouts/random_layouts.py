@@ -3,10 +3,10 @@ tuned for.
 
 Each layout places the two tables (1.5 x 1.0 m, axis-aligned, worked from their -y side) at
 random in the 8 x 6 m room, where the B21's path planner accepts them (inside the room, more
-than 1 m apart) wherever the belief sampler's jitter moves them, with room for the stand poses
-on their -y side, and starts the robot at least 0.6 m from both. The scenario file starts from ``kitchen_two_cups`` and narrows its
-belief sampler to the layout (tables +-5 cm, robot +-10 cm); cups and spots stay relative to
-their tables.
+than 1 m apart) wherever the belief sampler's jitter moves them, with room for the stand
+poses on their -y side, and starts the robot at least 0.6 m from both. The scenario file
+starts from ``kitchen_two_cups`` and narrows its belief sampler to the layout (tables +-5 cm,
+robot +-10 cm); cups and spots stay relative to their tables.
 
 Usage: ``python layouts/random_layouts.py OUT_DIR [--count 8] [--seed 20261222]``, then e.g.
 ``python -m hri_pipeline robot=b21 scenario=kitchen_two_cups_random0 hydra.searchpath=[file://$PWD/OUT_DIR]``.

@@ -62,20 +62,26 @@ def check_step_contexts(ctx: RunContext, s: ExecutionScenario, tasks: Sequence[E
     """Every step of every episode whose skill checks the context the belief binds
     (``check_context``: navigate's table layout) accepts it, else a ``ConfigError`` naming the
     scenario and the episode: a belief sampler that can draw a room the skill refuses is bad
-    input, not a failed execution."""
-    skills: dict[str, Any] = {}
+    input, not a failed execution. The tasks share one plan structure."""
+    names = {step.skill for t in tasks[:1] for step in t.plan.steps}
+    checks = {name: build_skill(ctx, name).check_context for name in names
+              if hasattr(get_class(ctx.action(name).collection.skill["_target_"]), "check_context")}
+    if not checks:
+        return
     for t in tasks:
         low, high = t.plan.bounds
         for step, params in zip(t.plan.steps, t.plan.parameters_for((low + high) / 2.0)):
-            if step.skill not in skills:
-                skills[step.skill] = instantiate(dict(ctx.action(step.skill).collection.skill), _convert_="all")
-            check = getattr(skills[step.skill], "check_context", None)
-            if check is None:
+            if step.skill not in checks:
                 continue
             try:
-                check(params)
+                checks[step.skill](params)
             except ValueError as error:
                 raise ConfigError(f"scenario {s.name!r}, episode {t.episode} (task.belief_sampler draws it): {error}") from error
+
+
+def build_skill(ctx: RunContext, name: str) -> Any:
+    """The skill of action ``name``, as its collection config builds it."""
+    return instantiate(dict(ctx.action(name).collection.skill), _convert_="all")
 
 
 class PhysicalStarts:
@@ -92,7 +98,7 @@ class PhysicalStarts:
         plan = self.instantiate_for(belief)
         first = plan.steps[0].skill
         if first not in self.skills:
-            self.skills[first] = instantiate(dict(self.ctx.action(first).collection.skill), _convert_="all")
+            self.skills[first] = build_skill(self.ctx, first)
         skill = self.skills[first]
         if not hasattr(skill, "start_is_valid"):
             return True

@@ -13,6 +13,9 @@ import pytest
 from hydra.utils import instantiate
 from omegaconf import OmegaConf
 
+from hri_pipeline.pipeline.context_builder import build_context
+from hri_pipeline.pipeline.errors import ConfigError
+from hri_pipeline.pipeline.execution_setup import build_tasks
 from hri_pipeline.pipeline.scenario_settings import ExecutionScenario, load_scenario
 from hri_pipeline.pipeline.tasks import flatten_belief
 from tests.conftest import REPO, compose_config
@@ -65,10 +68,6 @@ def check_layout_scenario(name, searchpath, planner):
 def test_a_sampler_that_can_draw_tables_too_close_is_an_error_naming_the_episode(tmp_path):
     """Table b's left edge lands 0.7-1.1 m right of table a's: the episodes whose tables come
     closer than the planner's 1 m are refused before any runs, with the scenario and episode."""
-    from hri_pipeline.pipeline.context_builder import build_context
-    from hri_pipeline.pipeline.errors import ConfigError
-    from hri_pipeline.pipeline.execution_setup import build_tasks
-
     (tmp_path / "scenario").mkdir()
     (tmp_path / "scenario" / "kitchen_two_cups_close.yaml").write_text(
         "defaults:\n  - kitchen_two_cups\n  - _self_\nname: kitchen_two_cups_close\n"
