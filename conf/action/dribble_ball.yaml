@@ -1,6 +1,6 @@
 # dribbleBall: move with the ball at the bar from one ball position to another.
 defaults:
-  - /features@features: pose
+  - /features@features: turn_drive_turn   # pose features + the plan's nominal time, at the skill's rates
   - _self_
 
 name: dribble_ball
@@ -8,7 +8,10 @@ failure_model: true       # also learn when it fails (ball lost, timeout): refin
 skill:
   _target_: hri_pipeline.skills.dribble_ball.DribbleBall
   arcs: false             # turn-drive-turn: pivot to face the goal, straight, pivot into its heading
+  v_max_mps: 0.8
+  a_max_mps2: 0.5
   pivot_omega_radps: 0.3  # slow pivots keep the ball at the bar (turning with the ball is costly)
+  pivot_alpha_radps2: 1.5
   timeout_s: 60.0
 n_train: 750            # paper Table I (Pioneer, simulated): 750 episodes
 sampler:

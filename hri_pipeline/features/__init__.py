@@ -6,5 +6,6 @@ from hri_pipeline.features.goal_frame import GoalFrameFeatures
 from hri_pipeline.features.joint import JointFeatures
 from hri_pipeline.features.path import PathFeatures
 from hri_pipeline.features.pose import PoseFeatures
+from hri_pipeline.features.turn_drive_turn import TurnDriveTurnFeatures
 
-__all__ = ["FeatureSpace", "GoalFrameFeatures", "JointFeatures", "PathFeatures", "PoseFeatures", "RawFeatures", "TargetInBaseFrame", "wrap_angle"]
+__all__ = ["FeatureSpace", "GoalFrameFeatures", "JointFeatures", "PathFeatures", "PoseFeatures", "RawFeatures", "TargetInBaseFrame", "TurnDriveTurnFeatures", "wrap_angle"]

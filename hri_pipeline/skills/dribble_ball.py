@@ -342,6 +342,7 @@ class DribbleBall:
         lateral_accel_max_mps2: float = 0.25,
         turn_radius_m: float = 0.5,
         pivot_omega_radps: float = 0.8,
+        pivot_alpha_radps2: float = 1.5,
         pivot_candidates: int = 12,
         arcs: bool = True,
         max_force_n: float = 1.0,
@@ -361,6 +362,7 @@ class DribbleBall:
             PoseTolerance(position_tolerance_m, heading_tolerance_rad, speed_tolerance_mps),
             turn_radius_m=turn_radius_m,
             pivot_omega_radps=pivot_omega_radps,
+            pivot_alpha_radps2=pivot_alpha_radps2,
             pivot_candidates=pivot_candidates,
             arcs=arcs,
         )

@@ -42,10 +42,15 @@ def test_optimizers_instantiate(option):
     assert hasattr(instantiate(compose_config([f"optimizer={option}"]).optimizer), "minimize")
 
 
+SKILL_BOUND_FEATURES = {"turn_drive_turn": "dribble_ball"}
+"""Feature spaces that read their rates from the skill beside them, and an action whose skill has them."""
+
+
 @pytest.mark.parametrize("option", options("features"))
 def test_feature_spaces_compose_into_an_action(option):
-    cfg = compose_config([f"features@robot.actions.goto_pose.features={option}"])
-    features = instantiate(cfg.robot.actions.goto_pose.features)
+    action = SKILL_BOUND_FEATURES.get(option, "goto_pose")
+    cfg = compose_config([f"features@robot.actions.{action}.features={option}"])
+    features = instantiate(cfg.robot.actions[action].features)
     assert len(features.names) >= 1
 
 
