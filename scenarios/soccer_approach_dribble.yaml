@@ -79,6 +79,14 @@ assertions:
       context: {ball_x: ball_x, ball_y: ball_y}
       ranges: {x: [-4.5, 4.5], y: [-2.5, 2.5], phi: [-3.14159, 3.14159], v: [0.0, 0.05]}
       near: {x: [ball_x, 2.0], y: [ball_y, 2.0]}
+on_policy:                     # the guard also learns where the modes choose (pipeline/on_policy.py): in each
+  model: approach_ball_guard   # of 2 rounds both modes run 1500 training episodes of their own; every approach
+  skill: approach_ball         # they execute, as it ran and 4 times more with the heading moved by N(0, 0.2 rad)
+  rounds: 2                    # and the speed by N(0, 0.05 m/s), joins the guard's 24000 random approaches,
+  episodes: 1500               # and the guard is refitted (development block 3000-3999, seeds 0 and 2:
+  repeats: 5                   # paired 7.35 -> 8.72 % and 7.46 -> 8.12 %; refined's collisions 4 -> 6 and
+  perturbation: {phi_g: 0.2, v_g: 0.05}   # 2 -> 5, greedy's 4 -> 4 and 1 -> 1)
+  wrap: [phi_g]
 optimizer_settings:            # per optimizer (by name): stop once the summed predicted duration
   genetic: {tol: 0.01}         # improves by < 10 ms over `patience` generations
 oracle:                        # brute force: 16 approach headings x 4 speeds at the ball, executed;

@@ -32,8 +32,9 @@ def skill_parameters(ctx: RunContext, skill: str) -> tuple[str, ...]:
     return tuple(get_class(ctx.action(skill).collection.skill["_target_"]).parameter_names)
 
 
-def build_tasks(ctx: RunContext, s: ExecutionScenario) -> list[EpisodeTask]:
-    """One task per evaluation episode (letters: one per letter)."""
+def build_tasks(ctx: RunContext, s: ExecutionScenario, episodes: Sequence[int] | None = None) -> list[EpisodeTask]:
+    """One task per evaluation episode, or per id of ``episodes`` (letters: one per letter)."""
+    ids = episode_ids(s) if episodes is None else episodes
     task = s.task
     if task.letters is not None:
         letters = task.letters
@@ -42,18 +43,18 @@ def build_tasks(ctx: RunContext, s: ExecutionScenario) -> list[EpisodeTask]:
     if task.action is not None:
         spec = ctx.action(task.action)
         order = skill_parameters(ctx, task.action)
-        drawn = draw_episodes(spec.collection, "eval", episode_ids(s))
+        drawn = draw_episodes(spec.collection, "eval", ids)
         return [EpisodeTask(i, bound_plan(task.action, params, order), setup=(task.action, params))
-                for i, params in zip(episode_ids(s), drawn)]
+                for i, params in zip(ids, drawn)]
     planned = plan_task(ctx, task.pddl, flatten_belief(task.example_belief or {}))  # search once; the structure is belief-free
     starts = None if task.apply_belief else PhysicalStarts(ctx, planned.instantiate_for)
     try:
-        beliefs = sample_beliefs(task.belief_sampler or {}, ctx.seed, episode_ids(s), starts)
+        beliefs = sample_beliefs(task.belief_sampler or {}, ctx.seed, ids, starts)
     finally:
         if starts is not None:
             starts.close()
     tasks = [EpisodeTask(i, planned.instantiate_for(b), belief=b if task.apply_belief else None)
-            for i, b in zip(episode_ids(s), beliefs)]
+            for i, b in zip(ids, beliefs)]
     check_step_contexts(ctx, s, tasks)
     return tasks
 

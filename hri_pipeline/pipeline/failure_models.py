@@ -172,8 +172,14 @@ def ensure_failure_model(ctx: RunContext, spec: ActionSpec) -> TrainedClassifier
         return _ensure_failure_model(ctx, spec)
 
 
-def _ensure_failure_model(ctx: RunContext, spec: ActionSpec) -> TrainedClassifier:
+def fit_classifier(ctx: RunContext, spec: ActionSpec, train: pd.DataFrame) -> tuple[Any, Any]:
+    """``spec``'s classifier (its own, else the run's) fitted on ``train``, and its feature space."""
     features = instantiate(dict(spec.features), _convert_="all")
+    model = clone(instantiate(dict(spec.classifier or ctx.classifier), _convert_="all"))
+    return model.fit(features.transform(train), train["success"].to_numpy(bool)), features
+
+
+def _ensure_failure_model(ctx: RunContext, spec: ActionSpec) -> TrainedClassifier:
     name = registered_name(ctx, spec.name, "failure")
     classifier = spec.classifier or ctx.classifier
     identity = failure_model_identity(ctx, spec)
@@ -181,15 +187,14 @@ def _ensure_failure_model(ctx: RunContext, spec: ActionSpec) -> TrainedClassifie
     found = find_model(ctx, name, identity)
     if found is not None:
         model, version, metrics = found
-        return TrainedClassifier(spec.name, model, features, version, metrics, reused=True)
+        return TrainedClassifier(spec.name, model, instantiate(dict(spec.features), _convert_="all"), version, metrics, reused=True)
     require_training_allowed(ctx, name, key)
     with ctx.tracker.run(f"{ctx.robot}.{spec.name} failure model", nested=True, tags={"action": spec.name, "robot": ctx.robot}):
         ctx.tracker.log_params({"action": spec.name, "n_train": spec.n_train, "n_test": spec.n_test,
                                 "features": spec.features, "classifier": classifier})
         train, _ = obtain_dataset(ctx, spec, "train", spec.n_train)
         test, _ = obtain_dataset(ctx, spec, "test", spec.n_test)
-        model = clone(instantiate(dict(classifier), _convert_="all"))
-        model.fit(features.transform(train), train["success"].to_numpy(bool))
+        model, features = fit_classifier(ctx, spec, train)
         observed = test["success"].to_numpy(bool)
         predicted = np.asarray(model.predict(features.transform(test))).astype(bool)
         metrics = {**classification_metrics(observed, predicted), "collect/n_train": len(train), "collect/n_test": len(test)}

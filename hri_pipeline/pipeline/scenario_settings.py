@@ -28,6 +28,10 @@ DEFAULT_EPISODES = 100
 OBJECTIVE_CRITERIA = ("duration_s", "energy_j")
 """What refinement can minimise: the predicted duration and the predicted energy of the drives."""
 DURATION_ONLY = {"duration_s": 1.0}
+ON_POLICY_FIRST_EPISODE = 10**9
+"""The first episode id of on-policy training rounds (``on_policy``): evaluations stay below it."""
+ROUND_SPAN = 10**6
+"""Episode ids per on-policy round."""
 
 
 def check_objective(where: str, weights: Mapping[str, float]) -> None:
@@ -240,6 +244,30 @@ class OnlineSettings:
 
 
 @dataclass(frozen=True)
+class OnPolicySettings:
+    """Experience for the failure model ``model`` where the modes choose (``pipeline/on_policy``):
+    ``rounds`` rounds, each running ``modes`` (None: every mode) on ``episodes`` training
+    episodes of their own; every executed step of ``skill`` is a training row as it ran and is
+    run ``repeats - 1`` more times with its ``perturbation`` parameters moved by normal noise of
+    that standard deviation (those in ``wrap`` are angles, the others stay in the model's sampler
+    range). The model is refitted after each round; the evaluation runs with the last."""
+
+    model: str
+    skill: str
+    rounds: int = bounded(Interval(1), 1)
+    episodes: int = bounded(Interval(1, ROUND_SPAN), 1000)
+    repeats: int = bounded(Interval(1), 5)
+    perturbation: Mapping[str, float] = bounded(NON_NEGATIVE, default_factory=dict)
+    wrap: tuple[str, ...] = ()
+    modes: tuple[str, ...] | None = None
+
+    def __post_init__(self) -> None:
+        stray = sorted(set(self.wrap) - set(self.perturbation))
+        if stray:
+            raise ValueError(f"wrap names {stray}, which perturbation does not move")
+
+
+@dataclass(frozen=True)
 class FigureSettings:
     trajectories: int = bounded(NON_NEGATIVE, 3)
     """Episodes whose executions are drawn (top-down paths, letters in joint space, subgoals)."""
@@ -281,6 +309,8 @@ class ExecutionScenario:
     online: OnlineSettings | bool = field(default_factory=OnlineSettings)
     """Refit the duration models after every block of episodes (``OnlineSettings``); a bool
     is read as ``{enabled: <bool>}``, so ``+scenario.online=true`` switches it on."""
+    on_policy: OnPolicySettings | None = None
+    """Refit a failure model on rounds of training episodes run in the modes (``OnPolicySettings``)."""
 
     def __post_init__(self) -> None:
         if isinstance(self.online, bool):
@@ -301,6 +331,14 @@ class ExecutionScenario:
                 raise ValueError(f"modes.{name}.assertion {mode.assertion!r} is not one of the assertions {list(self.assertions)}")
         if self.oracle.episodes and self.oracle.like not in self.modes:
             raise ValueError(f"oracle.like {self.oracle.like!r} is not one of the modes {list(self.modes)}")
+        if self.on_policy is not None:
+            unknown = sorted(set(self.on_policy.modes or ()) - set(self.modes))
+            if unknown:
+                raise ValueError(f"on_policy.modes names {unknown}, not modes of the scenario {list(self.modes)}")
+            if self.task.letters is not None:
+                raise ValueError("on_policy: a letters task has no training episodes to run")
+        if self.first_episode + self.n_episodes > ON_POLICY_FIRST_EPISODE:
+            raise ValueError(f"first_episode + episodes must stay <= {ON_POLICY_FIRST_EPISODE} (on-policy training episodes start there)")
         if self.task.letters is not None and (self.task.apply_belief or self.episodes is not None or self.first_episode):
             raise ValueError("a letters task has one episode per letter: episodes, first_episode and task.apply_belief do not apply")
 

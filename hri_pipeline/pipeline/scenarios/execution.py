@@ -37,6 +37,8 @@ from hri_pipeline.pipeline.execution_setup import (
     trained_for,
 )
 from hri_pipeline.pipeline.failure_models import TrainedClassifier
+from hri_pipeline.pipeline.modes import Mode
+from hri_pipeline.pipeline.on_policy import learn_on_policy
 from hri_pipeline.pipeline.online import run_online
 from hri_pipeline.pipeline.online_report import report_online
 from hri_pipeline.pipeline.oracle import (
@@ -59,15 +61,11 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
     trained = trained_for(ctx, s, skills)
     from_subgoal = subgoal_predictors(ctx, s)  # fixed, also online
     models = failure_checks(ctx, s, lambda trained: _report_failure_model(ctx, trained))
-    if "evaluate" not in stages:
-        return
-    modes = build_modes(ctx, s, models)
-    if s.oracle.episodes:
-        modes[ORACLE_MODE] = oracle_mode(modes[s.oracle.like])
     others = criterion_predictors(ctx, s, skills)
     optimizer = scenario_optimizer(ctx, s)
+    durations = {skill: model.predictor(features) for skill, (model, features) in trained.items()}
 
-    def setup_with(durations: Mapping[str, Predictor]) -> ExecutionSetup:
+    def setup_of(modes: Mapping[str, Mode], durations: Mapping[str, Predictor]) -> ExecutionSetup:
         durations = {**durations, **from_subgoal}
         own = mode_predictors(s, durations, others)
         if s.oracle.episodes and s.oracle.like in own:  # the oracle refines subgoals as its mode does
@@ -75,12 +73,24 @@ def run(ctx: RunContext, stages: Sequence[str]) -> None:
         return ExecutionSetup(world=ctx.world, skills={name: ctx.action(name).collection.skill for name in skills},
                               optimizer=optimizer, predictors=dict(durations), modes=modes, seed=ctx.seed, mode_predictors=own)
 
+    if s.on_policy is not None:
+        models = learn_on_policy(ctx, s, models, lambda ids: build_tasks(ctx, s, ids),
+                                 lambda current: setup_of(build_modes(ctx, s, current), durations), optimizer)
+    if "evaluate" not in stages:
+        return
+    modes = build_modes(ctx, s, models)
+    if s.oracle.episodes:
+        modes[ORACLE_MODE] = oracle_mode(modes[s.oracle.like])
+
+    def setup_with(durations: Mapping[str, Predictor]) -> ExecutionSetup:
+        return setup_of(modes, durations)
+
     jobs = episode_jobs(tasks, list(s.modes))
     online = run_online(ctx, s, tasks, trained, setup_with) if s.online_settings.enabled else None
     if online is not None:
         results, setups = online.results, online.setups
     else:
-        setup = setup_with({skill: model.predictor(features) for skill, (model, features) in trained.items()})
+        setup = setup_with(durations)
         results = run_parallel(setup, jobs, ctx.executor, f"evaluate {ctx.scenario}", ctx.show_progress)
         setups = {t.episode: setup for t in tasks}
     table = outcomes_table(results)
