@@ -143,6 +143,7 @@ def test_soccer_refinement_runs_end_to_end(tmp_path, tracking_overrides, capsys)
         "scenario=soccer_approach_dribble",
         "scenario.episodes=4",
         "scenario.oracle.episodes=0",
+        "~scenario.on_policy",  # the guard as learned from random approaches (tests/pipeline/test_on_policy.py: with it)
         "scenario.figures.trajectories=1",
         "robot.actions.goto_pose.n_train=30",
         "robot.actions.dribble_ball.n_train=30",
