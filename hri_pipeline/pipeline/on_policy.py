@@ -38,6 +38,7 @@ from hydra.utils import instantiate
 
 from hri_pipeline.pipeline.action_models import obtain_dataset
 from hri_pipeline.pipeline.code_fingerprint import fingerprints, target_modules
+from hri_pipeline.pipeline.collection import OUTCOME_COLUMNS
 from hri_pipeline.pipeline.context import RunContext
 from hri_pipeline.pipeline.episodes import CollectionSpec, content_key
 from hri_pipeline.pipeline.errors import ConfigError
@@ -53,7 +54,6 @@ from hri_pipeline.pipeline.tasks import EpisodeTask
 PERTURB_STREAM = 0x0B01
 """The second seed word of a rerun's generator: no episode's or collection's generator has it."""
 CODE_MODULES = ("hri_pipeline.pipeline.on_policy", "hri_pipeline.pipeline.scenarios.execution")
-OUTCOME_COLUMNS = ("duration_s", "success", "failure", "energy_j")
 
 
 def round_episodes(settings: OnPolicySettings, r: int) -> range:
