@@ -93,6 +93,7 @@ oracle:                        # brute force: 16 approach headings x 4 speeds at
   episodes: 30                 # also the best of those refined's checks and risk bound admit (policy_*)
   points_per_parameter: {pos2.phi: 16, pos2.v: 4}
   like: refined
+  confirm_streams: 0           # > 0: its choice, greedy and refined once more on this many other noise streams
 figures:
   trajectories: 3
   search_space_parameter: pos2.phi

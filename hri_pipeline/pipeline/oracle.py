@@ -17,6 +17,10 @@ relaxed the checks no more often than the mode's own did (``as_unrelaxed_as_own`
 subgoal is asserted, a pinned point's subgoal may pass only relaxed checks), and of the mode's
 own choice (a coarse grid may admit few points near it): what a mode with perfect duration
 knowledge but the same caution could gain.
+
+Whether the risk-blind oracle's gain is one of luck is told by running its choice again, beside
+the modes as they decide, on noise streams it was not chosen on (``confirm_jobs``, ``confirmed``):
+each one's success rate and mean all-episodes cost per episode.
 """
 
 from __future__ import annotations
@@ -157,6 +161,36 @@ def own_choice_jobs(tasks: Sequence[EpisodeTask], table: pd.DataFrame, mode: str
     return jobs
 
 
+def confirm_jobs(tasks: Sequence[EpisodeTask], chosen: Sequence[EpisodeJob], modes: Sequence[str],
+                 streams: range) -> list[tuple[str, EpisodeJob]]:
+    """The oracle's chosen point (``chosen``: one per task) and each of ``modes`` as it decides,
+    on each task's noise ``streams``, labelled by who runs: does the oracle's gain hold on noise
+    it was not chosen on, and at what risk? (The streams must not be the selection streams: on
+    those the chosen point succeeded because it was chosen.)"""
+    jobs = []
+    for task, pick in zip(tasks, chosen, strict=True):
+        for stream in streams:
+            jobs.append((ORACLE_MODE, replace(pick, stream=stream)))
+            jobs += [(mode, EpisodeJob(task.episode, task.plan, mode, None, task.setup, task.belief, stream)) for mode in modes]
+    return jobs
+
+
+def confirmed(jobs: Sequence[tuple[str, EpisodeJob]], results: Sequence[tuple[int, str, ChainOutcome]],
+              retry_penalty_s: float) -> pd.DataFrame:
+    """Per episode and runner (``jobs`` and their ``results``, in order): executions, success
+    rate, mean time of the successful ones and the mean all-episodes cost (a failure costs its
+    time until failure plus ``retry_penalty_s``, as in the modes' comparison)."""
+    rows = [{"episode": job.episode, "who": who, "success": outcome.success, "duration_s": outcome.duration_s,
+             "cost_s": outcome.duration_s + (0.0 if outcome.success else retry_penalty_s)}
+            for (who, job), (_, _, outcome) in zip(jobs, results, strict=True)]
+    frame = pd.DataFrame(rows)
+    successful = frame["duration_s"].where(frame["success"])
+    return (frame.assign(successful_s=successful)
+            .groupby(["episode", "who"], sort=True)
+            .agg(executions=("success", "size"), success_rate=("success", "mean"),
+                 mean_successful_s=("successful_s", "mean"), mean_cost_s=("cost_s", "mean"))
+            .reset_index())
+
+
 def _count(name: str, points: int | Mapping[str, int]) -> int:
     return points if isinstance(points, int) else points.get(name, DEFAULT_POINTS)
-

@@ -228,6 +228,9 @@ class OracleSettings:
     """Independent noise streams on which every grid point is executed to choose the best."""
     like: str = "refined"
     bootstrap_samples: int = bounded(Interval(100), 2000)
+    confirm_streams: int = bounded(NON_NEGATIVE, 0)
+    """Noise streams beyond the selection streams on which the oracle's choice, the baseline and
+    ``like`` run again (0: none): whether the oracle's gain holds on noise it was not chosen on."""
 
 
 @dataclass(frozen=True)

@@ -13,7 +13,8 @@ from hri_pipeline.pipeline.evaluation import EpisodeJob, outcomes_table, run_par
 from hri_pipeline.pipeline.execution import ChainOutcome, StepRecord
 from hri_pipeline.pipeline.modes import Mode
 from hri_pipeline.pipeline.oracle import (
-    ORACLE_MODE, admitted_points, as_unrelaxed_as_own, chosen_jobs, grid_jobs, oracle_mode, own_choice_jobs,
+    ORACLE_MODE, admitted_points, as_unrelaxed_as_own, chosen_jobs, confirm_jobs, confirmed, grid_jobs, oracle_mode,
+    own_choice_jobs,
 )
 from hri_pipeline.pipeline.tasks import EpisodeTask
 
@@ -116,3 +117,42 @@ def test_the_oracle_within_the_policy_drops_points_whose_first_decision_relaxed_
     assert table["first_relaxations"].tolist() == [0, 1]
     # episode 0: the mode passed unrelaxed, so the faster point that needed 2 relaxations is out
     assert as_unrelaxed_as_own(grid, results, table, "refined") == [True, False, True, True]
+
+
+def test_the_confirmation_runs_the_oracles_point_and_each_mode_as_it_decides_on_streams_it_was_not_chosen_on():
+    name = TASKS[0].plan.free_names[0]
+    chosen = [EpisodeJob(t.episode, t.plan, ORACLE_MODE, {name: 0.5}) for t in TASKS]
+    jobs = confirm_jobs(TASKS, chosen, ("baseline", "refined"), range(3, 5))
+    assert len(jobs) == len(TASKS) * 2 * 3
+    for who, job in jobs:
+        assert job.stream in (3, 4)
+        if who == ORACLE_MODE:
+            assert job.mode == ORACLE_MODE and job.pinned == {name: 0.5}
+        else:
+            assert job.mode == who and job.pinned is None  # the mode decides for itself
+    assert {(job.episode, who, job.stream) for who, job in jobs} == {
+        (t.episode, who, s) for t in TASKS for who in (ORACLE_MODE, "baseline", "refined") for s in (3, 4)}
+
+
+def test_the_confirmation_charges_a_failure_its_time_plus_the_retry_penalty():
+    task = TASKS[0]
+    jobs = [(who, EpisodeJob(0, task.plan, who, stream=s)) for who in (ORACLE_MODE, "baseline") for s in (3, 4)]
+    results = [(0, ORACLE_MODE, o) for o in (outcome(True, 2.0), outcome(False, 1.0),   # fast, but fails once
+                                             outcome(True, 3.0), outcome(True, 3.4))]
+    table = confirmed(jobs, results, retry_penalty_s=10.0).set_index("who")
+    assert table.loc[ORACLE_MODE, "executions"] == 2
+    assert table.loc[ORACLE_MODE, "success_rate"] == 0.5
+    assert table.loc[ORACLE_MODE, "mean_successful_s"] == 2.0
+    assert table.loc[ORACLE_MODE, "mean_cost_s"] == (2.0 + 11.0) / 2
+    assert table.loc["baseline", "success_rate"] == 1.0 and table.loc["baseline", "mean_cost_s"] == 3.2
+
+
+def test_the_oracles_choice_on_the_arm_stays_faster_than_stopping_at_every_waypoint_on_other_noise():
+    setup = replace(SETUP, modes={**SETUP.modes, ORACLE_MODE: oracle_mode(SETUP.modes["refined"])})
+    grid = grid_jobs(TASKS, 3, streams=2)
+    chosen = chosen_jobs(TASKS, grid, run_parallel(setup, grid, LocalExecutor(1), "grid", False))
+    jobs = confirm_jobs(TASKS, chosen, ("baseline",), range(3, 6))
+    table = confirmed(jobs, run_parallel(setup, [job for _, job in jobs], LocalExecutor(1), "confirm", False), 5.0)
+    cost = table.pivot(index="episode", columns="who", values="mean_cost_s")
+    assert (table["success_rate"] == 1.0).all()
+    assert (cost[ORACLE_MODE] < 0.95 * cost["baseline"]).all()

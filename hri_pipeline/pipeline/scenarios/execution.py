@@ -42,7 +42,8 @@ from hri_pipeline.pipeline.on_policy import learn_on_policy
 from hri_pipeline.pipeline.online import run_online
 from hri_pipeline.pipeline.online_report import report_online
 from hri_pipeline.pipeline.oracle import (
-    ORACLE_MODE, admitted_points, as_unrelaxed_as_own, chosen_jobs, grid_jobs, oracle_mode, own_choice_jobs, point_key,
+    ORACLE_MODE, admitted_points, as_unrelaxed_as_own, chosen_jobs, confirm_jobs, confirmed, grid_jobs, oracle_mode,
+    own_choice_jobs, point_key,
 )
 from hri_pipeline.pipeline.planning_stage import run_plan_stage
 from hri_pipeline.pipeline.refinement import Predictor
@@ -241,6 +242,34 @@ def _oracle(ctx: RunContext, s: ExecutionScenario, setups: Mapping[int, Executio
               f"t_m {share.t_mode_s:.2f} s, {label} {share.t_oracle_s:.2f} s; {s.oracle.like} achieves "
               f"{100 * share.share:.0f} % of its gain (95 % bootstrap interval {100 * share.low:.0f}-{100 * share.high:.0f} %)")
     ctx.tracker.log_metrics({"oracle/n_episodes": len(oracle), "oracle/policy_admitted_executions": n_admitted})
+    if s.oracle.confirm_streams:
+        _confirm(ctx, s, setups, tasks, choices[""])
+
+
+def _confirm(ctx: RunContext, s: ExecutionScenario, setups: Mapping[int, ExecutionSetup], tasks: Sequence[EpisodeTask],
+             chosen: Sequence[EpisodeJob]) -> None:
+    """The oracle's choice (``chosen``), the baseline and ``oracle.like`` on ``oracle.confirm_streams``
+    noise streams that chose nothing: per episode their success rates, mean times and mean
+    all-episodes costs (``tables/oracle_confirmed.csv``), and the share of the oracle's gain in
+    mean all-episodes cost that ``like`` reaches: a gain bought with risk counts its failures."""
+    first = s.oracle.selection_streams + 1
+    jobs = confirm_jobs(tasks, chosen, (s.baseline, s.oracle.like), range(first, first + s.oracle.confirm_streams))
+    results = run_with_setups(setups, [job for _, job in jobs], ctx.executor, "oracle (its choice on more noise)",
+                              ctx.show_progress)
+    table = confirmed(jobs, results, s.retry_penalty_s)
+    ctx.tracker.log_table(table, "tables/oracle_confirmed.csv")
+    cost = table.pivot(index="episode", columns="who", values="mean_cost_s")
+    share = oracle_share(cost[s.baseline], cost[s.oracle.like], cost[ORACLE_MODE], np.random.default_rng([ctx.seed, 13]),
+                         s.oracle.bootstrap_samples)
+    rates = table.groupby("who")["success_rate"].mean()
+    ctx.tracker.log_metrics({"oracle/confirmed_share_of_gain": share.share, "oracle/confirmed_share_low": share.low,
+                             "oracle/confirmed_share_high": share.high,
+                             **{f"oracle/confirmed_success_rate.{who}": float(rate) for who, rate in rates.items()}})
+    print(f"  on {s.oracle.confirm_streams} more noise streams per episode (mean all-episodes cost, a failure + "
+          f"{s.retry_penalty_s:g} s): success " + ", ".join(f"{who} {100 * rate:.1f} %" for who, rate in rates.items())
+          + f"; {s.baseline} {share.t_baseline_s:.2f} s, {s.oracle.like} {share.t_mode_s:.2f} s, oracle "
+          f"{share.t_oracle_s:.2f} s; {s.oracle.like} achieves {100 * share.share:.0f} % of its gain (95 % bootstrap "
+          f"interval {100 * share.low:.0f}-{100 * share.high:.0f} %)")
 
 
 def _admitted(ctx: RunContext, setups: Mapping[int, ExecutionSetup], tasks: Sequence[EpisodeTask],
