@@ -43,6 +43,11 @@ def paired_improvement(t_baseline: np.ndarray, t_mode: np.ndarray) -> tuple[floa
     return improvement, float(stats.ttest_rel(t_mode, t_baseline).pvalue)
 
 
+def all_episodes_cost(duration_s: np.ndarray, success: np.ndarray, retry_penalty_s: float) -> np.ndarray:
+    """Each execution's time, a failed one's plus ``retry_penalty_s`` (the all-episodes figure)."""
+    return np.asarray(duration_s, dtype=float) + retry_penalty_s * ~np.asarray(success, dtype=bool)
+
+
 def cheap_failure_warning(table: pd.DataFrame, retry_penalty_s: float) -> str | None:
     """A warning where ``retry_penalty_s`` is shorter than some mode's mean completed episode:
     a failure at the start would then cost less than finishing, and the all-episodes figure
@@ -105,8 +110,8 @@ def compare_modes(table: pd.DataFrame, baseline: str, mode: str, retry_penalty_s
     t_m = wide["duration_s"][mode].to_numpy(float)
     both = ok_b & ok_m
     improvement, p = paired_improvement(t_b[both], t_m[both])
-    all_b = t_b + retry_penalty_s * ~ok_b
-    all_m = t_m + retry_penalty_s * ~ok_m
+    all_b = all_episodes_cost(t_b, ok_b, retry_penalty_s)
+    all_m = all_episodes_cost(t_m, ok_m, retry_penalty_s)
     all_improvement, all_p = paired_improvement(all_b, all_m)
     energy = {}
     if "energy_j" in table and both.any():

@@ -35,6 +35,7 @@ import numpy as np
 import pandas as pd
 
 from hri_pipeline.pipeline.assertion import ExecutionPlan
+from hri_pipeline.pipeline.comparison import all_episodes_cost
 from hri_pipeline.pipeline.errors import ConfigError
 from hri_pipeline.pipeline.evaluation import EpisodeJob
 from hri_pipeline.pipeline.execution import ChainOutcome
@@ -180,12 +181,10 @@ def confirmed(jobs: Sequence[tuple[str, EpisodeJob]], results: Sequence[tuple[in
     """Per episode and runner (``jobs`` and their ``results``, in order): executions, success
     rate, mean time of the successful ones and the mean all-episodes cost (a failure costs its
     time until failure plus ``retry_penalty_s``, as in the modes' comparison)."""
-    rows = [{"episode": job.episode, "who": who, "success": outcome.success, "duration_s": outcome.duration_s,
-             "cost_s": outcome.duration_s + (0.0 if outcome.success else retry_penalty_s)}
-            for (who, job), (_, _, outcome) in zip(jobs, results, strict=True)]
-    frame = pd.DataFrame(rows)
-    successful = frame["duration_s"].where(frame["success"])
-    return (frame.assign(successful_s=successful)
+    frame = pd.DataFrame([{"episode": job.episode, "who": who, "success": outcome.success, "duration_s": outcome.duration_s}
+                          for (who, job), (_, _, outcome) in zip(jobs, results, strict=True)])
+    return (frame.assign(successful_s=frame["duration_s"].where(frame["success"]),
+                         cost_s=all_episodes_cost(frame["duration_s"], frame["success"], retry_penalty_s))
             .groupby(["episode", "who"], sort=True)
             .agg(executions=("success", "size"), success_rate=("success", "mean"),
                  mean_successful_s=("successful_s", "mean"), mean_cost_s=("cost_s", "mean"))

@@ -9,7 +9,7 @@ import pytest
 from hri_pipeline.executors import LocalExecutor
 from hri_pipeline.optimization import GridOptimizer
 from hri_pipeline.pipeline.errors import ConfigError
-from hri_pipeline.pipeline.evaluation import EpisodeJob, outcomes_table, run_parallel
+from hri_pipeline.pipeline.evaluation import EpisodeJob, ExecutionSetup, outcomes_table, run_parallel
 from hri_pipeline.pipeline.execution import ChainOutcome, StepRecord
 from hri_pipeline.pipeline.modes import Mode
 from hri_pipeline.pipeline.oracle import (
@@ -61,10 +61,15 @@ def test_choice_prefers_the_point_that_always_succeeds_then_the_fastest_on_avera
     assert chosen.stream == 0 and chosen.episode == 0
 
 
-def test_the_oracle_choice_on_the_arm_is_faster_than_stopping_at_every_waypoint():
+def arm_oracle() -> tuple[ExecutionSetup, list[EpisodeJob]]:
+    """The letters' setup with an oracle mode, and the oracle's choice from a 3-point grid."""
     setup = replace(SETUP, modes={**SETUP.modes, ORACLE_MODE: oracle_mode(SETUP.modes["refined"])})
     grid = grid_jobs(TASKS, 3, streams=2)
-    chosen = chosen_jobs(TASKS, grid, run_parallel(setup, grid, LocalExecutor(1), "grid", False))
+    return setup, chosen_jobs(TASKS, grid, run_parallel(setup, grid, LocalExecutor(1), "grid", False))
+
+
+def test_the_oracle_choice_on_the_arm_is_faster_than_stopping_at_every_waypoint():
+    setup, chosen = arm_oracle()
     oracle = run_parallel(setup, chosen, LocalExecutor(1), "oracle", False)
     stopping = run_parallel(setup, [EpisodeJob(t.episode, t.plan, "baseline") for t in TASKS], LocalExecutor(1), "b", False)
     for (_, _, o), (_, _, b) in zip(oracle, stopping, strict=True):
@@ -148,9 +153,7 @@ def test_the_confirmation_charges_a_failure_its_time_plus_the_retry_penalty():
 
 
 def test_the_oracles_choice_on_the_arm_stays_faster_than_stopping_at_every_waypoint_on_other_noise():
-    setup = replace(SETUP, modes={**SETUP.modes, ORACLE_MODE: oracle_mode(SETUP.modes["refined"])})
-    grid = grid_jobs(TASKS, 3, streams=2)
-    chosen = chosen_jobs(TASKS, grid, run_parallel(setup, grid, LocalExecutor(1), "grid", False))
+    setup, chosen = arm_oracle()
     jobs = confirm_jobs(TASKS, chosen, ("baseline",), range(3, 6))
     table = confirmed(jobs, run_parallel(setup, [job for _, job in jobs], LocalExecutor(1), "confirm", False), 5.0)
     cost = table.pivot(index="episode", columns="who", values="mean_cost_s")
