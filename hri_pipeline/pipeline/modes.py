@@ -12,9 +12,10 @@ One decision per step, made from the state the robot observes when the step is d
    With the assertion's ``starts``, a decision that asserts a subgoal (and each later decision
    at an asserted leg) is made again with the guarded step's own free parameters pinned at each
    point of a grid: the subgoal's placement depends on how the step is to arrive, which one
-   search over both together often misses. The choice with the least predicted window cost
-   that passes every check unrelaxed, and is no riskier at this step than the joint choice, is
-   kept (the joint choice where none is).
+   search over both together often misses. Of the pinned decisions that relax the checks no
+   more often than the joint one did, judged under the checks relaxed that often, the one with
+   the least predicted window cost (priced risk included) that is no riskier at this step than
+   the joint choice is kept (the joint choice where none is).
 
 A point that passes no check even after every relaxation is not executed: the step fails with
 cause ``no_valid_choice`` (``execution``).
@@ -31,7 +32,7 @@ import numpy as np
 from hri_pipeline.pipeline.assertion import ExecutionPlan, SubgoalSpec
 from hri_pipeline.pipeline.refinement import (
     RISK_ROUNDING_S, AllChecks, ChainObjective, Predictor, Refinement, Validity, assessed_step, no_riskier_than_greedy,
-    passes, refine_step, window,
+    passes, refine_step, relaxed_times, window,
 )
 from hri_pipeline.planning import InstantiatedPlan
 
@@ -179,15 +180,16 @@ class Mode:
     def _best_start(self, joint: tuple[ExecutionPlan, Refinement], pinned: list[tuple[ExecutionPlan, Refinement]],
                     step: int, predictors: Mapping[str, Predictor], start: Mapping[str, float]
                     ) -> tuple[ExecutionPlan, Refinement]:
-        """Of the joint decision and the pinned ones, the one with the least predicted window
-        cost that passes every check unrelaxed and is no riskier at ``step`` than the joint
-        choice (the joint decision where none is)."""
+        """Of the joint decision and the pinned ones that relax the checks no more often than it
+        did, the one with the least predicted window cost under the checks relaxed that often
+        and no riskier at ``step`` than the joint choice (the joint decision where none is)."""
+        level = joint[1].relaxations
 
         def cost_and_risk(decision: tuple[ExecutionPlan, Refinement]) -> tuple[float, float]:
             current, choice = decision
-            if not choice.valid:
+            if not choice.valid or choice.relaxations > level:
                 return np.inf, np.inf
-            checks = self.step_checks(current)
+            checks = relaxed_times(self.step_checks(current), level)
             objective = ChainObjective(current.plan, predictors, window(self.window_kind, step, current.inserted),
                                        {step: dict(start)}, checks)
             risk_s = assessed_step(current.plan, predictors, step, choice.values, start, checks)[1]

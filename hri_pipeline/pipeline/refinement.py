@@ -255,6 +255,18 @@ def relaxed(checks: Sequence[Validity | None]) -> tuple[Validity | None, ...] | 
     return tuple(w if w is not None else c for w, c in zip(weaker, checks))
 
 
+def relaxed_times(checks: Sequence[Validity | None], times: int) -> tuple[Validity | None, ...]:
+    """The checks relaxed ``times`` times in a row, as ``refine_step`` relaxes them (fewer where
+    none can be relaxed further)."""
+    checks = tuple(checks)
+    for _ in range(times):
+        weaker = relaxed(checks)
+        if weaker is None:
+            break
+        checks = weaker
+    return checks
+
+
 def bounds_with_fixed(plan: InstantiatedPlan, fixed: Mapping[str, float]) -> Bounds:
     """The plan's free-parameter box with already executed subgoals pinned (zero width)."""
     low, high = plan.bounds

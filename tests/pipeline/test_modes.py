@@ -221,3 +221,47 @@ def test_the_joint_decision_stays_where_no_pinned_one_is_predicted_faster():
     chosen_plan, choice = choose(starts_mode({"phi_g": 4}, from_behind), plan)
     assert choice.valid and chosen_plan.n_subgoals == 1
     assert choice.values == pytest.approx(joint.values)
+
+
+class Tiered:
+    """Stand-in failure check relaxed in tiers: ``tiers[k]`` is what passes after k relaxations."""
+
+    def __init__(self, tiers, k: int = 0):
+        self.tiers, self.k = tiers, k
+
+    def __call__(self, c):
+        return self.tiers[self.k](c)
+
+    def relaxed(self):
+        return Tiered(self.tiers, self.k + 1) if self.k + 1 < len(self.tiers) else None
+
+
+def nothing(c):
+    return np.zeros(len(c["x"]), dtype=bool)
+
+
+def heading_in(*headings):
+    return lambda c: from_behind(c) & np.any([np.abs(np.asarray(c["phi_g"]) - h) < 0.2 for h in headings], axis=0)
+
+
+def choose_fastest_at_half(tiers):
+    """Grid of arrivals at -1.5, -0.5, 0.5, 1.5; the approach is predicted 3 s per rad slower away from 0.5."""
+    predictors = {**PREDICTORS, "approach_ball": lambda c: distance(c) + 3.0 * np.abs(np.asarray(c["phi_g"]) - 0.5)}
+    plan = approach_with_free_heading()
+    joint_plan, joint = choose(starts_mode({}, Tiered(tiers)), plan, predictors=predictors)
+    chosen_plan, choice = choose(starts_mode({"phi_g": 4}, Tiered(tiers)), plan, predictors=predictors)
+    return joint, dict(zip(joint_plan.plan.free_names, joint.values)), choice, dict(zip(chosen_plan.plan.free_names, choice.values))
+
+
+def test_pinned_decisions_are_judged_under_the_checks_relaxed_as_often_as_the_joint_one_needed():
+    # Nothing passes unrelaxed; relaxed once, arrivals at 0 (the joint grid's) and 0.5 (the starts') do.
+    joint, joint_free, choice, chosen = choose_fastest_at_half((nothing, heading_in(0.0, 0.5)))
+    assert joint.valid and joint.relaxations == 1 and joint_free["b.phi"] == pytest.approx(0.0)
+    assert choice.valid and choice.relaxations == 1 and chosen["b.phi"] == pytest.approx(0.5)
+
+
+def test_a_pinned_decision_that_needs_the_checks_relaxed_more_often_is_not_kept():
+    # Relaxed once, only 0 passes; 0.5 (predicted 1.5 s faster) needs a second relaxation.
+    joint, joint_free, choice, chosen = choose_fastest_at_half((nothing, heading_in(0.0), heading_in(0.0, 0.5)))
+    assert joint.relaxations == 1 and joint_free["b.phi"] == pytest.approx(0.0)
+    assert choice.relaxations == 1 and chosen["b.phi"] == pytest.approx(0.0)
