@@ -27,6 +27,11 @@ def from_behind(c):
     return (np.asarray(c["x"]) < np.asarray(c["x_g"]) - 0.5) & (np.abs(np.asarray(c["y"])) < 0.5)
 
 
+def nothing(c):
+    """Stand-in check that nothing passes."""
+    return np.zeros(len(c["x"]), dtype=bool)
+
+
 def clear_leg(c):
     """Stand-in leg model: a leg starting at x > 1.5 touches the ball unless it goes sideways."""
     return (np.asarray(c["x"]) <= 1.5) | (np.asarray(c["y_g"]) >= 1.0)
@@ -126,7 +131,7 @@ def test_no_choice_passing_even_relaxed_is_not_valid():
     step = InstantiatedStep(0, "approach_ball", "approachball", ("a", "b"),
                             tuple(StepParameter(p, free="b.phi") if p == "phi_g" else StepParameter(p, value=0.0) for p in POSE))
     plan = InstantiatedPlan((step,), (FreeParameter("b.phi", -1.0, 1.0),))
-    never = Mode("m", "greedy", {"approach_ball": lambda c: np.zeros(len(c["x"]), dtype=bool)})
+    never = Mode("m", "greedy", {"approach_ball": nothing})
     _, choice = choose(never, plan)
     assert not choice.valid
 
@@ -186,9 +191,12 @@ def starts_mode(starts, approach_check) -> Mode:
     return Mode("m", "refined", {"approach_ball": approach_check, "goto_pose_near_ball": clear_leg}, a)
 
 
-def heading_near_half(c):
-    """Stand-in approach model: succeeds from behind the ball, arriving at 0.5 +- 0.2 rad only."""
-    return from_behind(c) & (np.abs(np.asarray(c["phi_g"]) - 0.5) < 0.2)
+def heading_in(*headings):
+    """Stand-in approach model: succeeds from behind the ball, arriving within 0.2 rad of one of ``headings``."""
+    return lambda c: from_behind(c) & np.any([np.abs(np.asarray(c["phi_g"]) - h) < 0.2 for h in headings], axis=0)
+
+
+heading_near_half = heading_in(0.5)
 
 
 def test_start_points_grid_the_guarded_steps_own_free_parameters_not_yet_pinned():
@@ -234,14 +242,6 @@ class Tiered:
 
     def relaxed(self):
         return Tiered(self.tiers, self.k + 1) if self.k + 1 < len(self.tiers) else None
-
-
-def nothing(c):
-    return np.zeros(len(c["x"]), dtype=bool)
-
-
-def heading_in(*headings):
-    return lambda c: from_behind(c) & np.any([np.abs(np.asarray(c["phi_g"]) - h) < 0.2 for h in headings], axis=0)
 
 
 def choose_fastest_at_half(tiers):
